@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(aidrive VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(AIDRIVE_WITH_ROS "Build the ROS 1 I/O block (plant/ros) when ROS is found" ON)
+option(AIDRIVE_TESTS "Build the tests" ON)
+option(AIDRIVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Every dependency is a Debian 12 package (see scripts/install-deps.sh).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+if(AIDRIVE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings as errors on our code only (dependencies come in as SYSTEM includes).
+set(AIDRIVE_WARNINGS -Wall -Wextra -Werror)
+
+add_subdirectory(engine)
+add_subdirectory(blocks)
+add_subdirectory(plant)
+add_subdirectory(engine/cli)
+
+if(AIDRIVE_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,2 @@
+add_subdirectory(generic)
+add_subdirectory(ai)

@@ -1,0 +1,142 @@
+// The block contract (after Drake's LeafSystem and bdsim's tiny block API).
+//
+// A block declares named input and output ports (sizes may be left to
+// inference), which outputs are direct feedthrough of which inputs, its
+// continuous and discrete state sizes and its sample time. Its structure is
+// fixed once the diagram is built; its state lives in the engine and is handed
+// to it through a Context, so a block never owns its state.
+//
+// Calls the engine makes, in this order:
+//   infer_sizes()  repeatedly while building, until every port size is known
+//   configure()    once, with every port size known: check sizes, size the state
+//   initial_state() once per run
+//   start()        once per run, before t = 0
+//   output()       continuous block: whenever the solver needs it;
+//                  discrete block: exactly once at each of its sample hits (held between)
+//   derivatives()  continuous states only, whenever the solver needs them
+//   update()       discrete states only, at each sample hit, after every output of
+//                  that instant was computed and logged
+//   finish()       once per run, on every stop (normal end, error, interrupt)
+#pragma once
+
+#include <Eigen/Dense>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace aidrive {
+
+using Vector = Eigen::VectorXd;
+using ConstVecMap = Eigen::Map<const Eigen::VectorXd>;
+using VecMap = Eigen::Map<Eigen::VectorXd>;
+
+/// A port: a name, a size (-1 = inferred from wires or parameters), a line of doc.
+struct Port {
+  std::string name;
+  int size = -1;
+  std::string doc;
+};
+
+/// When a block runs.
+struct SampleTime {
+  enum class Kind { continuous, discrete };
+  Kind kind = Kind::continuous;
+  double rate = 0.0;    ///< Hz, discrete only
+  double offset = 0.0;  ///< s, discrete only: hits at offset + k / rate
+
+  static SampleTime continuous() { return {}; }
+  static SampleTime discrete(double rate_hz, double offset_s = 0.0) {
+    return {Kind::discrete, rate_hz, offset_s};
+  }
+  bool is_discrete() const { return kind == Kind::discrete; }
+};
+
+/// What a block sees when it is called: time, its inputs and its own states.
+struct Context {
+  double t = 0.0;
+  std::span<const Vector* const> inputs;
+  ConstVecMap xc{nullptr, 0};  ///< continuous state
+  ConstVecMap xd{nullptr, 0};  ///< discrete state
+  const Vector& u(std::size_t i) const { return *inputs[i]; }
+};
+
+class Block {
+ public:
+  virtual ~Block() = default;
+
+  const std::vector<Port>& inputs() const { return inputs_; }
+  const std::vector<Port>& outputs() const { return outputs_; }
+  const SampleTime& sample_time() const { return sample_time_; }
+  /// Index of a named port, or -1.
+  int input_index(const std::string& name) const;
+  int output_index(const std::string& name) const;
+
+  /// Fill unknown (-1) sizes from known ones. Called repeatedly while the
+  /// diagram is built; the default infers nothing.
+  virtual void infer_sizes(std::vector<int>& in, std::vector<int>& out) const {
+    (void)in;
+    (void)out;
+  }
+  /// Called once every port size is known: check them (throw InputError on a
+  /// mismatch) and size the state. Declared sizes are already checked.
+  virtual void configure(const std::vector<int>& in, const std::vector<int>& out) {
+    (void)in;
+    (void)out;
+  }
+  virtual int continuous_state_size() const { return 0; }
+  virtual int discrete_state_size() const { return 0; }
+  /// Does output `out` depend on input `in` at the same instant? Conservative default: yes.
+  virtual bool feedthrough(int out, int in) const {
+    (void)out;
+    (void)in;
+    return true;
+  }
+
+  virtual void initial_state(VecMap xc, VecMap xd) const {
+    (void)xc;
+    (void)xd;
+  }
+  virtual void start() {}
+  /// Write every output. `y[i]` already has the size of output i; assign into
+  /// it without reallocating (`y[0].noalias() = A * x`).
+  virtual void output(const Context& c, std::span<Vector> y) = 0;
+  virtual void derivatives(const Context& c, VecMap dxc) {
+    (void)c;
+    (void)dxc;
+  }
+  /// Next discrete state; `xd_next` starts as a copy of the current one.
+  virtual void update(const Context& c, VecMap xd_next) {
+    (void)c;
+    (void)xd_next;
+  }
+  /// Earliest time > t at which a continuous block's output jumps (e.g. a step),
+  /// so that the solver stops there. Default: none.
+  virtual double next_event(double t) const {
+    (void)t;
+    return std::numeric_limits<double>::infinity();
+  }
+  /// Called on every stop; `normal` is false after an error or an interrupt.
+  virtual void finish(bool normal) { (void)normal; }
+  /// A block that must run against the wall clock (hardware I/O).
+  virtual bool needs_wall_clock() const { return false; }
+  /// Lines to print at the end of a run (e.g. overrun counts); default none.
+  virtual std::vector<std::string> report() const { return {}; }
+
+ protected:
+  int add_input(std::string name, int size = -1, std::string doc = {});
+  int add_output(std::string name, int size = -1, std::string doc = {});
+  void set_sample_time(SampleTime st) { sample_time_ = st; }
+
+ private:
+  std::vector<Port> inputs_, outputs_;
+  SampleTime sample_time_;
+};
+
+/// Helper for infer_sizes: if exactly one of a, b is known, copy it to the other.
+inline void same_size(int& a, int& b) {
+  if (a < 0 && b >= 0) a = b;
+  if (b < 0 && a >= 0) b = a;
+}
+
+}  // namespace aidrive

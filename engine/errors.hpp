@@ -1,0 +1,28 @@
+// Error types shared by every layer. The CLI maps them to exit codes:
+// InputError -> 2 (bad diagram, bad parameter, bad wiring), RuntimeError -> 1.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace aidrive {
+
+/// A problem with what the user wrote: the diagram file, a parameter, a wire.
+/// `where` is "file:line:col" when it is known (empty otherwise).
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& what, std::string where = {})
+      : std::runtime_error(where.empty() ? what : where + ": " + what), where_(std::move(where)) {}
+  const std::string& where() const { return where_; }
+
+ private:
+  std::string where_;
+};
+
+/// A problem found while simulating: divergence, a solver failure, a dead link.
+class RuntimeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace aidrive

@@ -1,0 +1,43 @@
+// Diagram files (YAML) -> a built Diagram plus its time, log and plot sections.
+// The only part of the engine that knows YAML.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/diagram.hpp"
+#include "engine/registry.hpp"
+#include "engine/simulator.hpp"
+
+namespace aidrive {
+
+/// `--set key=value`: key is "block.param", "time.duration", "log.rate" or
+/// "params.name"; value is YAML (a scalar, or a flow list such as [0.2,0,0.4]).
+struct Override {
+  std::string key, value;
+};
+Override parse_override(const std::string& text);  ///< throws InputError
+
+/// One figure panel: the signals drawn together.
+struct PlotPanel {
+  std::string title;
+  std::vector<std::string> signals;
+};
+
+struct LoadedDiagram {
+  std::string name;  ///< the file's `diagram:` name
+  std::string path;  ///< file it came from ("<string>" otherwise)
+  SimOptions time;
+  LogSpec log;
+  std::vector<PlotPanel> plot;
+  std::unique_ptr<Diagram> diagram;
+};
+
+LoadedDiagram load_diagram_file(const std::string& path, const Registry& registry,
+                                const std::vector<Override>& overrides = {});
+LoadedDiagram load_diagram_string(const std::string& yaml, const Registry& registry,
+                                  const std::vector<Override>& overrides = {},
+                                  const std::string& path = "<string>");
+
+}  // namespace aidrive

@@ -1,0 +1,76 @@
+// Runs a built diagram: hybrid integration of the continuous states with
+// SUNDIALS CVODE (or fixed-step Euler) stopping at every discrete sample hit on
+// an exact integer time base, discrete updates, logging and time pacing.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/diagram.hpp"
+
+namespace aidrive {
+
+enum class Solver { cvode_bdf, cvode_adams, euler };
+Solver parse_solver(const std::string& name);  ///< throws InputError
+std::string solver_name(Solver s);
+
+struct SimOptions {
+  double duration = 10.0;
+  Solver solver = Solver::cvode_bdf;
+  double step = 1e-3;  ///< euler only
+  double rtol = 1e-6, atol = 1e-8;
+  bool wall_clock = false;  ///< pace simulated time to real time
+  double max_step = 0.0;    ///< CVODE max step (0 = solver default)
+};
+
+/// Receives logged rows. Names are fixed before the first row.
+class LogSink {
+ public:
+  virtual ~LogSink() = default;
+  virtual void header(const std::vector<std::string>& columns) = 0;
+  virtual void row(double t, const std::vector<double>& values) = 0;
+  virtual void flush() = 0;
+};
+
+struct LogSpec {
+  double rate = 100.0;               ///< Hz
+  std::vector<std::string> signals;  ///< "b.port" or "b.port[i]"; empty = every output
+};
+
+struct RunStats {
+  double t_end = 0.0;          ///< simulated time reached
+  bool completed = false;      ///< reached the duration
+  bool interrupted = false;    ///< stopped by request (signal)
+  long sample_hits = 0, solver_restarts = 0, rhs_evals = 0;
+  long overruns = 0;           ///< wall clock: hits processed late
+  double max_lateness = 0.0;   ///< wall clock: s
+  std::vector<std::string> reports;  ///< block reports
+};
+
+class Simulator {
+ public:
+  Simulator(Diagram& diagram, SimOptions options);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// Log `spec` into `sink` (optional). Throws InputError for unknown signals.
+  void set_log(LogSink* sink, const LogSpec& spec);
+  /// Request a stop from another thread or a signal handler.
+  void set_stop_flag(const std::atomic<bool>* flag) { stop_ = flag; }
+  /// Runs to the duration. Throws RuntimeError on divergence or solver failure
+  /// after flushing the log and calling every block's finish(false).
+  RunStats run();
+
+  /// Current value of an output (after run(): its last value).
+  const Vector& output(const std::string& ref) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  const std::atomic<bool>* stop_ = nullptr;
+};
+
+}  // namespace aidrive

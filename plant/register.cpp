@@ -1,0 +1,7 @@
+#include "plant/register.hpp"
+
+namespace aidrive {
+
+void register_plant_blocks(Registry& registry) { (void)registry; }
+
+}  // namespace aidrive

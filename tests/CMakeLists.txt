@@ -1,0 +1,33 @@
+include(Catch)
+# Shared Catch2 main and test helpers.
+add_library(aidrive_test_main STATIC support/catch_main.cpp support/sim_helpers.cpp)
+target_compile_options(aidrive_test_main PRIVATE ${AIDRIVE_WARNINGS})
+target_link_libraries(aidrive_test_main PUBLIC Catch2::Catch2 aidrive_engine aidrive_generic
+                      aidrive_ai aidrive_plant)
+target_compile_definitions(aidrive_test_main PUBLIC
+  AIDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AIDRIVE_CLI="$<TARGET_FILE:aidrive>")
+
+# One test executable per area; each area's folder holds its *.cpp files.
+function(aidrive_test_area area)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+  if(sources)
+    add_executable(test_${area} ${sources})
+    target_compile_options(test_${area} PRIVATE ${AIDRIVE_WARNINGS})
+    target_link_libraries(test_${area} PRIVATE aidrive_test_main ${ARGN})
+    add_dependencies(test_${area} aidrive)
+    catch_discover_tests(test_${area} TEST_PREFIX "${area}: " WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         PROPERTIES TIMEOUT 600)
+  endif()
+endfunction()
+
+aidrive_test_area(engine)
+aidrive_test_area(blocks)
+aidrive_test_area(ai)
+aidrive_test_area(plant)
+aidrive_test_area(cli)
+aidrive_test_area(thesis)
+if(TARGET aidrive_ros)
+  aidrive_test_area(ros aidrive_ros)
+endif()
+
+add_subdirectory(bench)
