@@ -1,0 +1,91 @@
+#include "blocks/generic/gain.hpp"
+
+#include <fmt/format.h>
+
+#include "blocks/generic/common.hpp"
+
+namespace aidrive {
+
+BlockDoc Gain::doc() {
+  return {"gain",
+          "Multiplies its input by k: a number (any size), a list (element-wise) or a matrix "
+          "(a list of rows: out = K in).",
+          {{"k", "", "a number, a list of per-element gains, or a matrix given as a list of rows"}},
+          {{"in", "n (from the wire; cols of K for a matrix, size of k for a list)", "input"}},
+          {{"out", "n (rows of K for a matrix)", "k in"}}};
+}
+
+Gain::Gain(const Params& p) : params_(p) {
+  const Value& k = p.value("k");
+  if (const double* d = std::get_if<double>(&k.data)) {
+    kind_ = Kind::scalar;
+    k_ = *d;
+  } else if (std::holds_alternative<Eigen::VectorXd>(k.data)) {
+    kind_ = Kind::elementwise;
+    k_diag_ = p.vector("k");
+    p.require(k_diag_.size() > 0, "k", "must not be empty");
+  } else if (std::holds_alternative<Eigen::MatrixXd>(k.data)) {
+    kind_ = Kind::matrix;
+    K_ = p.matrix("k");
+    p.require(K_.size() > 0, "k", "must not be empty");
+  } else {
+    p.fail("k", "expected a number, a list or a matrix (a list of rows), got " + k.kind());
+  }
+  add_input("in", -1, "input");
+  add_output("out", -1, "k in");
+}
+
+void Gain::infer_sizes(std::vector<int>& in, std::vector<int>& out) const {
+  switch (kind_) {
+    case Kind::scalar:
+      same_size(in[0], out[0]);
+      break;
+    case Kind::elementwise:
+      if (in[0] < 0) in[0] = static_cast<int>(k_diag_.size());
+      if (out[0] < 0) out[0] = static_cast<int>(k_diag_.size());
+      break;
+    case Kind::matrix:
+      if (in[0] < 0) in[0] = static_cast<int>(K_.cols());
+      if (out[0] < 0) out[0] = static_cast<int>(K_.rows());
+      break;
+  }
+}
+
+void Gain::configure(const std::vector<int>& in, const std::vector<int>& out) {
+  switch (kind_) {
+    case Kind::scalar:
+      require_port_size(params_, "output", "out", out[0], in[0],
+                        fmt::format("input 'in' has size {}", in[0]));
+      break;
+    case Kind::elementwise: {
+      const int n = static_cast<int>(k_diag_.size());
+      const std::string why = fmt::format("k is a list of {}", n);
+      require_port_size(params_, "input", "in", in[0], n, why);
+      require_port_size(params_, "output", "out", out[0], n, why);
+      break;
+    }
+    case Kind::matrix: {
+      const std::string why = fmt::format("k is {}x{}", K_.rows(), K_.cols());
+      require_port_size(params_, "input", "in", in[0], static_cast<int>(K_.cols()), why);
+      require_port_size(params_, "output", "out", out[0], static_cast<int>(K_.rows()), why);
+      break;
+    }
+  }
+}
+
+void Gain::output(const Context& c, std::span<Vector> y) {
+  const Vector& u = c.u(0);
+  switch (kind_) {
+    case Kind::scalar:
+      y[0] = k_ * u;
+      break;
+    case Kind::elementwise:
+      y[0] = k_diag_.cwiseProduct(u);
+      break;
+    case Kind::matrix:
+      y[0].noalias() = K_ * u;
+      break;
+  }
+}
+
+}  // namespace aidrive

@@ -1,0 +1,30 @@
+#include "blocks/generic/zoh.hpp"
+
+#include "blocks/generic/common.hpp"
+
+namespace aidrive {
+
+BlockDoc Zoh::doc() {
+  return {"zoh",
+          "Zero-order hold: outputs its input at each sample hit and holds it until the next.",
+          {{"rate", "", "sample rate in Hz"}},
+          {{"in", "n (from the wire)", "input"}},
+          {{"out", "n", "input at the last hit"}}};
+}
+
+Zoh::Zoh(const Params& p) {
+  // The engine holds a discrete block's outputs between its hits: no state needed.
+  set_sample_time(SampleTime::discrete(sample_rate(p)));
+  add_input("in", -1, "input");
+  add_output("out", -1, "input at the last hit");
+}
+
+void Zoh::infer_sizes(std::vector<int>& in, std::vector<int>& out) const {
+  same_size(in[0], out[0]);
+}
+
+void Zoh::output(const Context& c, std::span<Vector> y) {
+  y[0] = c.u(0);
+}
+
+}  // namespace aidrive

@@ -1,0 +1,16 @@
+// zoh: zero-order hold, samples its input at `rate` and holds it between hits.
+#pragma once
+
+#include "engine/registry.hpp"
+
+namespace aidrive {
+
+class Zoh : public Block {
+ public:
+  explicit Zoh(const Params& p);
+  static BlockDoc doc();
+  void infer_sizes(std::vector<int>& in, std::vector<int>& out) const override;
+  void output(const Context& c, std::span<Vector> y) override;
+};
+
+}  // namespace aidrive
