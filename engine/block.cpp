@@ -10,8 +10,12 @@ int index_of(const std::vector<Port>& ports, const std::string& name) {
 }
 }  // namespace
 
-int Block::input_index(const std::string& name) const { return index_of(inputs_, name); }
-int Block::output_index(const std::string& name) const { return index_of(outputs_, name); }
+int Block::input_index(const std::string& name) const {
+  return index_of(inputs_, name);
+}
+int Block::output_index(const std::string& name) const {
+  return index_of(outputs_, name);
+}
 
 int Block::add_input(std::string name, int size, std::string doc) {
   inputs_.push_back({std::move(name), size, std::move(doc)});

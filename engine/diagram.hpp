@@ -15,6 +15,7 @@ namespace aidrive {
 /// One block of a built diagram.
 struct BlockSlot {
   std::string name;
+  std::string type;   ///< registry type name (informational)
   std::string where;  ///< where the block was written, for errors
   std::unique_ptr<Block> block;
   std::vector<int> in_sizes, out_sizes;
@@ -47,8 +48,11 @@ class Diagram {
 /// Collects blocks and wires, then checks and orders them.
 class DiagramBuilder {
  public:
-  void add_block(const std::string& name, std::unique_ptr<Block> block, const std::string& where = {});
-  void add(const std::string& name, Built built, const std::string& where = {});
+  void add_block(const std::string& name, std::unique_ptr<Block> block,
+                 const std::string& type = {}, const std::string& where = {});
+  /// A block or a composite (expanded into "name/inner" blocks with exported ports).
+  void add(const std::string& name, Built built, const std::string& type = {},
+           const std::string& where = {});
   /// Wire "a.out" to "b.in"; names may be composite exports.
   void connect(const std::string& from, const std::string& to, const std::string& where = {});
   bool has_block(const std::string& name) const;
@@ -58,7 +62,7 @@ class DiagramBuilder {
 
  private:
   struct PendingBlock {
-    std::string name, where;
+    std::string name, type, where;
     std::unique_ptr<Block> block;
   };
   struct PendingWire {
@@ -67,6 +71,13 @@ class DiagramBuilder {
   struct Export {
     std::string composite, port, block, block_port;
   };
+  struct Endpoint {
+    int block;
+    int port;
+  };
+  int find_pending(const std::string& name) const;
+  std::vector<Endpoint> resolve(const std::string& ref, bool input, const std::string& wire,
+                                const std::string& where) const;
   std::vector<PendingBlock> blocks_;
   std::vector<PendingWire> wires_;
   std::vector<Export> exported_inputs_, exported_outputs_;

@@ -1,7 +1,8 @@
 #include "engine/params.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "engine/errors.hpp"
 
@@ -11,7 +12,9 @@ std::string Value::kind() const {
   struct {
     std::string operator()(double) const { return "a number"; }
     std::string operator()(bool) const { return "a boolean"; }
-    std::string operator()(const std::string& s) const { return fmt::format("the string \"{}\"", s); }
+    std::string operator()(const std::string& s) const {
+      return fmt::format("the string \"{}\"", s);
+    }
     std::string operator()(const Eigen::VectorXd& v) const {
       return fmt::format("a list of {}", v.size());
     }
@@ -58,7 +61,8 @@ double Params::number(const std::string& name, double fallback) const {
 
 int Params::integer(const std::string& name) const {
   double d = number(name);
-  if (d != std::floor(d) || std::abs(d) > 1e9) fail(name, fmt::format("expected an integer, got {}", d));
+  if (d != std::floor(d) || std::abs(d) > 1e9)
+    fail(name, fmt::format("expected an integer, got {}", d));
   return static_cast<int>(d);
 }
 

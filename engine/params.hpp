@@ -19,10 +19,16 @@ struct Value {
   std::string where;  ///< "file:line:col", or empty
 
   static Value number(double x, std::string where = {}) { return {x, std::move(where)}; }
-  static Value vector(Eigen::VectorXd v, std::string where = {}) { return {std::move(v), std::move(where)}; }
-  static Value matrix(Eigen::MatrixXd m, std::string where = {}) { return {std::move(m), std::move(where)}; }
+  static Value vector(Eigen::VectorXd v, std::string where = {}) {
+    return {std::move(v), std::move(where)};
+  }
+  static Value matrix(Eigen::MatrixXd m, std::string where = {}) {
+    return {std::move(m), std::move(where)};
+  }
   static Value boolean(bool b, std::string where = {}) { return {b, std::move(where)}; }
-  static Value string(std::string s, std::string where = {}) { return {std::move(s), std::move(where)}; }
+  static Value string(std::string s, std::string where = {}) {
+    return {std::move(s), std::move(where)};
+  }
   std::string kind() const;  ///< "number", "vector of 3", ...
 };
 

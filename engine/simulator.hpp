@@ -40,12 +40,12 @@ struct LogSpec {
 };
 
 struct RunStats {
-  double t_end = 0.0;          ///< simulated time reached
-  bool completed = false;      ///< reached the duration
-  bool interrupted = false;    ///< stopped by request (signal)
+  double t_end = 0.0;        ///< simulated time reached
+  bool completed = false;    ///< reached the duration
+  bool interrupted = false;  ///< stopped by request (signal)
   long sample_hits = 0, solver_restarts = 0, rhs_evals = 0;
-  long overruns = 0;           ///< wall clock: hits processed late
-  double max_lateness = 0.0;   ///< wall clock: s
+  long overruns = 0;                 ///< wall clock: hits processed late
+  double max_lateness = 0.0;         ///< wall clock: s
   std::vector<std::string> reports;  ///< block reports
 };
 

@@ -1,0 +1,437 @@
+#include "engine/loader.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+
+#include "engine/errors.hpp"
+
+namespace aidrive {
+
+namespace fs = std::filesystem;
+
+Override parse_override(const std::string& text) {
+  auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set '{}': expected key=value (e.g. gain.k=2)", text));
+  Override o{text.substr(0, eq), text.substr(eq + 1)};
+  auto dot = o.key.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == o.key.size() ||
+      o.key.find('.', dot + 1) != std::string::npos)
+    throw InputError(fmt::format(
+        "--set '{}': key must be block.param, time.name, log.name or params.name", text));
+  if (o.value.empty()) throw InputError(fmt::format("--set '{}': empty value", text));
+  return o;
+}
+
+namespace {
+
+struct Loader {
+  const Registry& registry;
+  std::string path;  // the main file, for messages
+  YAML::Node params;
+  std::map<std::string, std::string> override_where;  // "blk.param" -> "--set ..."
+
+  std::string where(const YAML::Node& n, const std::string& file) const {
+    const YAML::Mark m = n.Mark();
+    if (m.is_null()) return file;
+    return fmt::format("{}:{}:{}", file, m.line + 1, m.column + 1);
+  }
+
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& file,
+                         const std::string& msg) const {
+    throw InputError(msg, where(n, file));
+  }
+
+  static bool looks_non_finite(std::string s) {
+    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (!s.empty() && (s[0] == '+' || s[0] == '-')) s = s.substr(1);
+    return s == ".nan" || s == "nan" || s == ".inf" || s == "inf" || s == "infinity";
+  }
+
+  // A scalar's value: $reference, boolean, number or string.
+  Value scalar(const YAML::Node& n, const std::string& loc, int depth) const {
+    const std::string& s = n.Scalar();
+    if (!s.empty() && s[0] == '$' && n.Tag() != "!") {
+      std::string name = s.substr(1);
+      if (!params || !params.IsMap() || !params[name]) {
+        std::vector<std::string> known;
+        if (params && params.IsMap())
+          for (const auto& kv : params) known.push_back("$" + kv.first.as<std::string>());
+        throw InputError(fmt::format("undefined parameter reference '{}'; defined: {}", s,
+                                     known.empty() ? "none (add a params: section)"
+                                                   : fmt::format("{}", fmt::join(known, ", "))),
+                         loc);
+      }
+      if (depth > 16) throw InputError(fmt::format("parameter reference '{}' is circular", s), loc);
+      Value v = value(params[name], path, depth + 1);
+      v.where = loc;
+      return v;
+    }
+    if (n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str") return Value::string(s, loc);
+    if (s == "true" || s == "True" || s == "TRUE") return Value::boolean(true, loc);
+    if (s == "false" || s == "False" || s == "FALSE") return Value::boolean(false, loc);
+    if (looks_non_finite(s))
+      throw InputError(fmt::format("non-finite number '{}' is not allowed", s), loc);
+    if (!s.empty()) {
+      char* end = nullptr;
+      double d = std::strtod(s.c_str(), &end);
+      if (end && *end == '\0') {
+        if (!std::isfinite(d)) throw InputError(fmt::format("number '{}' is out of range", s), loc);
+        return Value::number(d, loc);
+      }
+    }
+    return Value::string(s, loc);
+  }
+
+  double element(const YAML::Node& n, const std::string& file, int depth) const {
+    std::string loc = where(n, file);
+    if (!n.IsScalar()) throw InputError("expected a number in this list", loc);
+    Value v = scalar(n, loc, depth);
+    if (const double* d = std::get_if<double>(&v.data)) return *d;
+    throw InputError(fmt::format("expected a number in this list, got {}", v.kind()), loc);
+  }
+
+  Value value(const YAML::Node& n, const std::string& file, int depth = 0) const {
+    std::string loc = where(n, file);
+    if (n.IsNull()) throw InputError("expected a value, got nothing", loc);
+    if (n.IsScalar()) return scalar(n, loc, depth);
+    if (n.IsMap())
+      throw InputError("expected a number, string, boolean or list, got a mapping", loc);
+    // A sequence: of numbers (a vector) or of sequences (a matrix, list of rows).
+    if (n.size() > 0 && n[0].IsSequence()) {
+      const std::size_t rows = n.size(), cols = n[0].size();
+      Eigen::MatrixXd m(rows, cols);
+      for (std::size_t i = 0; i < rows; ++i) {
+        if (!n[i].IsSequence() || n[i].size() != cols)
+          throw InputError(fmt::format("matrix row {} must be a list of {} numbers", i, cols),
+                           where(n[i], file));
+        for (std::size_t j = 0; j < cols; ++j) m(i, j) = element(n[i][j], file, depth);
+      }
+      return Value::matrix(m, loc);
+    }
+    Eigen::VectorXd v(n.size());
+    for (std::size_t i = 0; i < n.size(); ++i) v[i] = element(n[i], file, depth);
+    return Value::vector(v, loc);
+  }
+
+  std::string string_of(const YAML::Node& n, const std::string& file,
+                        const std::string& what) const {
+    if (!n.IsScalar()) fail(n, file, fmt::format("{} must be a string", what));
+    return n.Scalar();
+  }
+
+  double number_of(const YAML::Node& n, const std::string& file, const std::string& what) const {
+    Value v = value(n, file);
+    if (const double* d = std::get_if<double>(&v.data)) return *d;
+    fail(n, file, fmt::format("{} must be a number, got {}", what, v.kind()));
+  }
+
+  double positive(const YAML::Node& n, const std::string& file, const std::string& what) const {
+    double d = number_of(n, file, what);
+    if (!(d > 0)) fail(n, file, fmt::format("{} must be positive, got {}", what, d));
+    return d;
+  }
+
+  SimOptions time_section(const YAML::Node& t, const std::string& file) const {
+    SimOptions o;
+    if (!t) return o;
+    if (!t.IsMap()) fail(t, file, "time must be a mapping (duration, solver, step, rtol, atol)");
+    for (const auto& kv : t) {
+      std::string key = kv.first.as<std::string>();
+      const YAML::Node& v = kv.second;
+      if (key == "duration")
+        o.duration = positive(v, file, "time.duration");
+      else if (key == "step")
+        o.step = positive(v, file, "time.step");
+      else if (key == "rtol")
+        o.rtol = positive(v, file, "time.rtol");
+      else if (key == "atol")
+        o.atol = positive(v, file, "time.atol");
+      else if (key == "max_step")
+        o.max_step = positive(v, file, "time.max_step");
+      else if (key == "solver") {
+        try {
+          o.solver = parse_solver(string_of(v, file, "time.solver"));
+        } catch (const InputError& e) {
+          fail(v, file, e.what());
+        }
+      } else if (key == "clock") {
+        std::string c = string_of(v, file, "time.clock");
+        if (c != "simulated" && c != "wall")
+          fail(v, file, "time.clock must be 'simulated' or 'wall'");
+        o.wall_clock = c == "wall";
+      } else {
+        fail(kv.first, file,
+             fmt::format("unknown key 'time.{}'; expected duration, solver, step, "
+                         "rtol, atol, max_step or clock",
+                         key));
+      }
+    }
+    return o;
+  }
+
+  // Merges the parameters of `include:` files under the block's own entries.
+  void merge_include(YAML::Node& block, const std::string& file,
+                     std::map<std::string, std::string>& param_file, int depth) const {
+    YAML::Node inc = block["include"];
+    if (!inc) return;
+    if (depth > 8) fail(inc, file, "include nesting is too deep");
+    std::string rel = string_of(inc, file, "include");
+    fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(file).parent_path() / rel;
+    YAML::Node included;
+    try {
+      included = YAML::LoadFile(p.string());
+    } catch (const YAML::BadFile&) {
+      fail(inc, file, fmt::format("cannot open included file '{}'", p.string()));
+    } catch (const YAML::ParserException& e) {
+      throw InputError(e.msg,
+                       fmt::format("{}:{}:{}", p.string(), e.mark.line + 1, e.mark.column + 1));
+    }
+    if (!included.IsMap())
+      fail(inc, file,
+           fmt::format("included file '{}' must be a mapping of parameters", p.string()));
+    block.remove("include");
+    merge_include(included, p.string(), param_file, depth + 1);
+    for (const auto& kv : included) {
+      std::string key = kv.first.as<std::string>();
+      if (!block[key]) {
+        block[key] = kv.second;
+        param_file[key] = param_file.count(key) ? param_file[key] : p.string();
+      }
+    }
+  }
+
+  LoadedDiagram load(YAML::Node root, const std::vector<Override>& overrides) {
+    if (!root || root.IsNull()) throw InputError("the diagram file is empty", path);
+    if (!root.IsMap())
+      throw InputError(
+          "a diagram file must be a mapping (diagram, params, time, blocks, wires, log)",
+          where(root, path));
+    static const std::set<std::string> top = {"diagram", "description", "params", "time",
+                                              "blocks",  "wires",       "log",    "plot"};
+    for (const auto& kv : root) {
+      std::string key = kv.first.as<std::string>();
+      if (!top.count(key))
+        fail(kv.first, path,
+             fmt::format("unknown section '{}'; expected one of diagram, "
+                         "description, params, time, blocks, wires, log, plot",
+                         key));
+    }
+    YAML::Node blocks = root["blocks"];
+    if (!blocks || !blocks.IsMap() || blocks.size() == 0)
+      fail(blocks ? blocks : root, path,
+           "'blocks' must be a non-empty mapping of block name to {type: ...}");
+
+    // Overrides edit the tree before anything is interpreted.
+    for (const auto& o : overrides) {
+      auto dot = o.key.find('.');
+      std::string head = o.key.substr(0, dot), name = o.key.substr(dot + 1);
+      YAML::Node v;
+      try {
+        v = YAML::Load(o.value);
+      } catch (const YAML::Exception& e) {
+        throw InputError(fmt::format("--set {}={}: bad value: {}", o.key, o.value, e.msg));
+      }
+      if (head == "time" || head == "log" || head == "params") {
+        if (!root[head]) root[head] = YAML::Node(YAML::NodeType::Map);
+        root[head][name] = v;
+      } else {
+        if (!blocks[head])
+          throw InputError(fmt::format("--set {}: there is no block '{}'", o.key, head));
+        blocks[head][name] = v;
+        override_where[o.key] = "--set " + o.key;
+      }
+    }
+
+    LoadedDiagram out;
+    out.path = path;
+    params = root["params"];
+    if (params && !params.IsMap())
+      fail(params, path, "'params' must be a mapping of name to value");
+    if (YAML::Node n = root["diagram"])
+      out.name = string_of(n, path, "diagram");
+    else
+      out.name = fs::path(path).stem().string();
+    for (char c : out.name)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
+        fail(root["diagram"], path,
+             fmt::format("diagram name '{}' may use only letters, digits, '-', '_' and '.'",
+                         out.name));
+    out.time = time_section(root["time"], path);
+
+    DiagramBuilder builder;
+    for (auto kv : blocks) {
+      std::string name = kv.first.as<std::string>();
+      YAML::Node b = kv.second;
+      std::string bwhere = where(kv.first, path);
+      if (!b.IsMap())
+        fail(b, path, fmt::format("block '{}' must be a mapping with a 'type'", name));
+      std::map<std::string, std::string> param_file;
+      merge_include(b, path, param_file, 0);
+      if (!b["type"]) fail(kv.first, path, fmt::format("block '{}' has no 'type'", name));
+      std::string type = string_of(b["type"], path, "type");
+      const Registry::Entry* entry = registry.find(type);
+      if (!entry)
+        throw InputError(fmt::format("block '{}': unknown block type '{}'; known types: {}", name,
+                                     type, fmt::join(registry.types(), ", ")),
+                         where(b["type"], path));
+      Params p(name, type, bwhere);
+      for (const auto& pkv : b) {
+        std::string key = pkv.first.as<std::string>();
+        if (key == "type") continue;
+        std::string file = param_file.count(key) ? param_file[key] : path;
+        bool known = false;
+        for (const auto& pd : entry->doc.params) known = known || pd.name == key;
+        std::string loc = override_where.count(name + "." + key) ? override_where[name + "." + key]
+                                                                 : where(pkv.first, file);
+        if (!known) {
+          std::vector<std::string> names;
+          for (const auto& pd : entry->doc.params) names.push_back(pd.name);
+          throw InputError(
+              fmt::format("block '{}' ({}): unknown parameter '{}'; known: {}", name, type, key,
+                          names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))),
+              loc);
+        }
+        Value v = [&] {
+          try {
+            return value(pkv.second, file);
+          } catch (const InputError& e) {
+            if (override_where.count(name + "." + key))
+              throw InputError(fmt::format("block '{}' parameter '{}': {}", name, key, e.what()),
+                               loc);
+            throw;
+          }
+        }();
+        if (override_where.count(name + "." + key)) v.where = loc;
+        p.set(key, std::move(v));
+      }
+      Built built;
+      try {
+        built = entry->make(p);
+      } catch (const InputError&) {
+        throw;
+      } catch (const std::exception& e) {
+        throw InputError(fmt::format("block '{}' ({}): {}", name, type, e.what()), bwhere);
+      }
+      builder.add(name, std::move(built), type, bwhere);
+    }
+
+    if (YAML::Node wires = root["wires"]) {
+      if (!wires.IsSequence()) fail(wires, path, "'wires' must be a list of 'a.out -> b.in'");
+      for (const auto& w : wires) {
+        std::string text = string_of(w, path, "a wire");
+        auto arrow = text.find("->");
+        if (arrow == std::string::npos)
+          fail(w, path, fmt::format("wire '{}': expected 'block.port -> block.port'", text));
+        auto trim = [](std::string s) {
+          s.erase(0, s.find_first_not_of(" \t"));
+          s.erase(s.find_last_not_of(" \t") + 1);
+          return s;
+        };
+        std::string from = trim(text.substr(0, arrow)), to = trim(text.substr(arrow + 2));
+        builder.connect(from, to, where(w, path));
+      }
+    }
+    out.diagram = builder.build();
+
+    if (YAML::Node log = root["log"]) {
+      if (!log.IsMap()) fail(log, path, "'log' must be a mapping (rate, signals)");
+      for (const auto& kv : log) {
+        std::string key = kv.first.as<std::string>();
+        if (key == "rate")
+          out.log.rate = positive(kv.second, path, "log.rate");
+        else if (key == "signals") {
+          if (!kv.second.IsSequence()) fail(kv.second, path, "log.signals must be a list");
+          for (const auto& s : kv.second) {
+            std::string sig = string_of(s, path, "a log signal");
+            check_signal(*out.diagram, sig, where(s, path));
+            out.log.signals.push_back(sig);
+          }
+        } else {
+          fail(kv.first, path, fmt::format("unknown key 'log.{}'; expected rate or signals", key));
+        }
+      }
+    }
+
+    if (YAML::Node plot = root["plot"]) {
+      if (!plot.IsSequence()) fail(plot, path, "'plot' must be a list of panels");
+      for (const auto& panel : plot) {
+        PlotPanel pp;
+        YAML::Node sigs = panel;
+        if (panel.IsMap()) {
+          if (panel["title"]) pp.title = string_of(panel["title"], path, "plot title");
+          sigs = panel["signals"];
+          if (!sigs) fail(panel, path, "a plot panel needs 'signals'");
+        }
+        if (sigs.IsScalar())
+          pp.signals.push_back(sigs.Scalar());
+        else if (sigs.IsSequence())
+          for (const auto& s : sigs) pp.signals.push_back(string_of(s, path, "a plot signal"));
+        else
+          fail(sigs, path, "plot signals must be a name or a list of names");
+        for (const auto& s : pp.signals) check_signal(*out.diagram, s, where(sigs, path));
+        out.plot.push_back(std::move(pp));
+      }
+    }
+    return out;
+  }
+
+  static void check_signal(const Diagram& d, const std::string& sig, const std::string& loc) {
+    std::string ref = sig.substr(0, sig.find('['));
+    PortRef r = d.find_output(ref);
+    if (r.slot < 0) {
+      std::string hint;
+      auto dot = ref.find('.');
+      int s = dot == std::string::npos ? -1 : d.find_slot(ref.substr(0, dot));
+      if (s >= 0) {
+        std::vector<std::string> ports;
+        for (const auto& p : d.slots[s].block->outputs()) ports.push_back(p.name);
+        hint =
+            fmt::format("; block '{}' has outputs: {}", ref.substr(0, dot), fmt::join(ports, ", "));
+      }
+      throw InputError(fmt::format("log signal '{}' does not exist{}", sig, hint), loc);
+    }
+  }
+};
+
+}  // namespace
+
+LoadedDiagram load_diagram_string(const std::string& yaml, const Registry& registry,
+                                  const std::vector<Override>& overrides, const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw InputError("YAML syntax error: " + e.msg,
+                     fmt::format("{}:{}:{}", path, e.mark.line + 1, e.mark.column + 1));
+  }
+  Loader loader{registry, path, {}, {}};
+  try {
+    return loader.load(root, overrides);
+  } catch (const YAML::Exception& e) {
+    throw InputError("malformed diagram: " + e.msg,
+                     e.mark.is_null()
+                         ? path
+                         : fmt::format("{}:{}:{}", path, e.mark.line + 1, e.mark.column + 1));
+  }
+}
+
+LoadedDiagram load_diagram_file(const std::string& path, const Registry& registry,
+                                const std::vector<Override>& overrides) {
+  if (!fs::exists(path)) throw InputError(fmt::format("diagram file '{}' does not exist", path));
+  if (fs::is_directory(path))
+    throw InputError(fmt::format("'{}' is a directory, not a diagram file", path));
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("cannot read diagram file '{}'", path));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return load_diagram_string(text, registry, overrides, path);
+}
+
+}  // namespace aidrive

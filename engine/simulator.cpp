@@ -1,0 +1,536 @@
+#include "engine/simulator.hpp"
+
+#include <cvode/cvode.h>
+#include <fmt/format.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <thread>
+
+#include "engine/errors.hpp"
+#include "engine/rational.hpp"
+
+namespace aidrive {
+
+Solver parse_solver(const std::string& name) {
+  if (name == "cvode-bdf") return Solver::cvode_bdf;
+  if (name == "cvode-adams") return Solver::cvode_adams;
+  if (name == "euler") return Solver::euler;
+  throw InputError(
+      fmt::format("unknown solver '{}'; expected cvode-bdf, cvode-adams or euler", name));
+}
+
+std::string solver_name(Solver s) {
+  switch (s) {
+    case Solver::cvode_bdf:
+      return "cvode-bdf";
+    case Solver::cvode_adams:
+      return "cvode-adams";
+    case Solver::euler:
+      return "euler";
+  }
+  return "?";
+}
+
+namespace {
+bool all_finite(const Vector& v) {
+  return v.allFinite();
+}
+}  // namespace
+
+struct Simulator::Impl {
+  Diagram& d;
+  SimOptions opt;
+
+  // Per slot run-time data (sized once, never reallocated during a run).
+  struct Run {
+    std::vector<Vector> y;         // outputs
+    std::vector<const Vector*> u;  // inputs: pointers into sources' outputs
+    Vector xd, xd_next;            // discrete state
+    int schedule = -1;             // index into the time base, -1 = continuous
+    bool feeds_ode = false;        // discrete outputs reach a continuous state
+    std::vector<Vector> held;      // last outputs seen by the ODE (feeds_ode only)
+  };
+  std::vector<Run> run;
+  std::vector<int> continuous_order;  // order restricted to continuous slots
+  std::unique_ptr<TimeBase> timebase;
+  int log_schedule = -1;
+  double min_period = 0.0;
+
+  // Continuous state.
+  Vector xc, dx_euler;
+  SUNContext sun = nullptr;
+  N_Vector nv = nullptr, ele = nullptr, ewt = nullptr;
+  SUNMatrix jac = nullptr;
+  SUNLinearSolver ls = nullptr;
+  void* cvode = nullptr;
+  std::exception_ptr rhs_error;
+  std::string solver_message, bad_derivative;
+
+  // Logging.
+  LogSink* sink = nullptr;
+  struct Column {
+    int slot, port, index;
+  };
+  std::vector<Column> columns;
+  std::vector<double> row;
+
+  RunStats stats;
+
+  Impl(Diagram& diagram, SimOptions o) : d(diagram), opt(o) { prepare(); }
+
+  ~Impl() {
+    if (cvode) CVodeFree(&cvode);
+    if (ls) SUNLinSolFree(ls);
+    if (jac) SUNMatDestroy(jac);
+    if (nv) N_VDestroy(nv);
+    if (ele) N_VDestroy(ele);
+    if (ewt) N_VDestroy(ewt);
+    if (sun) SUNContext_Free(&sun);
+  }
+
+  void prepare() {
+    const int n = static_cast<int>(d.slots.size());
+    run.resize(n);
+    std::vector<double> rates, offsets;
+    std::vector<std::string> names;
+    for (int s = 0; s < n; ++s) {
+      auto& slot = d.slots[s];
+      auto& r = run[s];
+      for (int size : slot.out_sizes) r.y.push_back(Vector::Zero(size));
+      r.xd = Vector::Zero(slot.xd_size);
+      r.xd_next = Vector::Zero(slot.xd_size);
+      const SampleTime& st = slot.block->sample_time();
+      if (st.is_discrete()) {
+        r.schedule = static_cast<int>(rates.size());
+        rates.push_back(st.rate);
+        offsets.push_back(st.offset);
+        names.push_back("block '" + slot.name + "'");
+      }
+    }
+    for (int s = 0; s < n; ++s)
+      for (const auto& [src, port] : d.slots[s].sources) run[s].u.push_back(&run[src].y[port]);
+    for (int s : d.order)
+      if (run[s].schedule < 0) continuous_order.push_back(s);
+    log_schedule = static_cast<int>(rates.size());
+    rates.push_back(1.0);  // replaced by set_log
+    offsets.push_back(0.0);
+    names.push_back("log");
+    timebase = std::make_unique<TimeBase>(rates, offsets, names);
+    mark_ode_inputs();
+    xc = Vector::Zero(d.xc_total);
+    dx_euler = Vector::Zero(d.xc_total);
+  }
+
+  void rebuild_timebase(double log_rate) {
+    std::vector<double> rates, offsets;
+    std::vector<std::string> names;
+    for (std::size_t s = 0; s < run.size(); ++s)
+      if (run[s].schedule >= 0) {
+        const SampleTime& st = d.slots[s].block->sample_time();
+        rates.push_back(st.rate);
+        offsets.push_back(st.offset);
+        names.push_back("block '" + d.slots[s].name + "'");
+      }
+    rates.push_back(log_rate);
+    offsets.push_back(0.0);
+    names.push_back("log");
+    timebase = std::make_unique<TimeBase>(rates, offsets, names);
+    min_period = 1.0 / log_rate;
+    for (std::size_t i = 0; i + 1 < rates.size(); ++i)
+      min_period = std::min(min_period, 1.0 / rates[i]);
+  }
+
+  // A discrete output matters to the solver if it reaches, through continuous
+  // blocks, a block with continuous state.
+  void mark_ode_inputs() {
+    const int n = static_cast<int>(d.slots.size());
+    std::vector<std::vector<int>> consumers(n);
+    for (int s = 0; s < n; ++s)
+      for (const auto& src : d.slots[s].sources) consumers[src.first].push_back(s);
+    for (int s = 0; s < n; ++s) {
+      if (run[s].schedule < 0) continue;
+      std::vector<int> stack = consumers[s], seen(n, 0);
+      while (!stack.empty() && !run[s].feeds_ode) {
+        int c = stack.back();
+        stack.pop_back();
+        if (seen[c] || run[c].schedule >= 0) continue;
+        seen[c] = 1;
+        if (d.slots[c].xc_size > 0) run[s].feeds_ode = true;
+        stack.insert(stack.end(), consumers[c].begin(), consumers[c].end());
+      }
+      if (run[s].feeds_ode) run[s].held = run[s].y;
+    }
+  }
+
+  Context context(int s, double t, const double* x) const {
+    const auto& slot = d.slots[s];
+    return Context{t, std::span<const Vector* const>(run[s].u.data(), run[s].u.size()),
+                   ConstVecMap(x ? x + slot.xc_offset : nullptr, slot.xc_size),
+                   ConstVecMap(run[s].xd.data(), slot.xd_size)};
+  }
+
+  [[noreturn]] void block_failed(int s, double t, const char* what, const std::exception& e) {
+    throw RuntimeError(fmt::format("block '{}' ({}) failed in {} at t = {} s: {}", d.slots[s].name,
+                                   d.slots[s].type, what, t, e.what()));
+  }
+
+  void call_output(int s, double t, const double* x) {
+    try {
+      d.slots[s].block->output(context(s, t, x), run[s].y);
+    } catch (const RuntimeError&) {
+      throw;
+    } catch (const std::exception& e) {
+      block_failed(s, t, "output", e);
+    }
+  }
+
+  void check_outputs(int s, double t) {
+    for (std::size_t p = 0; p < run[s].y.size(); ++p)
+      if (!all_finite(run[s].y[p]))
+        throw RuntimeError(
+            fmt::format("block '{}' ({}): output '{}' is not finite (NaN or Inf) at "
+                        "t = {} s; the simulation diverged",
+                        d.slots[s].name, d.slots[s].type, d.slots[s].block->outputs()[p].name, t));
+  }
+
+  void check_states(double t) {
+    for (std::size_t s = 0; s < run.size(); ++s) {
+      const auto& slot = d.slots[s];
+      if (slot.xc_size > 0 && !xc.segment(slot.xc_offset, slot.xc_size).allFinite())
+        throw RuntimeError(
+            fmt::format("block '{}' ({}): continuous state is not finite at t = {} s; "
+                        "the simulation diverged",
+                        slot.name, slot.type, t));
+      if (slot.xd_size > 0 && !run[s].xd.allFinite())
+        throw RuntimeError(
+            fmt::format("block '{}' ({}): discrete state is not finite at t = {} s; "
+                        "the simulation diverged",
+                        slot.name, slot.type, t));
+    }
+  }
+
+  // ---- continuous part: outputs of continuous blocks, then derivatives.
+  int rhs(double t, const double* x, double* dx) {
+    for (int s : continuous_order) call_output(s, t, x);
+    for (std::size_t s = 0; s < run.size(); ++s) {
+      const auto& slot = d.slots[s];
+      if (slot.xc_size == 0) continue;
+      VecMap out(dx + slot.xc_offset, slot.xc_size);
+      try {
+        slot.block->derivatives(context(static_cast<int>(s), t, x), out);
+      } catch (const RuntimeError&) {
+        throw;
+      } catch (const std::exception& e) {
+        block_failed(static_cast<int>(s), t, "derivatives", e);
+      }
+      if (!out.allFinite()) {
+        bad_derivative = fmt::format("block '{}' ({}) returned non-finite derivatives at t = {} s",
+                                     slot.name, slot.type, t);
+        return 1;  // recoverable: the solver retries with a smaller step
+      }
+    }
+    ++stats.rhs_evals;
+    return 0;
+  }
+
+  static int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      return self->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    } catch (...) {
+      self->rhs_error = std::current_exception();
+      return -1;
+    }
+  }
+
+  static void cvode_error(int, const char* module, const char* function, char* msg, void* user) {
+    static_cast<Impl*>(user)->solver_message = fmt::format("{} ({}): {}", function, module, msg);
+  }
+
+  void init_solver() {
+    if (d.xc_total == 0 || opt.solver == Solver::euler) return;
+    if (SUNContext_Create(nullptr, &sun) != 0) throw RuntimeError("SUNContext_Create failed");
+    nv = N_VMake_Serial(d.xc_total, xc.data(), sun);
+    ele = N_VNew_Serial(d.xc_total, sun);
+    ewt = N_VNew_Serial(d.xc_total, sun);
+    cvode = CVodeCreate(opt.solver == Solver::cvode_bdf ? CV_BDF : CV_ADAMS, sun);
+    if (!cvode || !nv) throw RuntimeError("could not create the CVODE solver");
+    CVodeSetErrHandlerFn(cvode, &Impl::cvode_error, this);
+    check_cvode(CVodeInit(cvode, &Impl::cvode_rhs, 0.0, nv), 0.0);
+    check_cvode(CVodeSStolerances(cvode, opt.rtol, opt.atol), 0.0);
+    CVodeSetUserData(cvode, this);
+    CVodeSetMaxNumSteps(cvode, 100000);
+    if (opt.max_step > 0) CVodeSetMaxStep(cvode, opt.max_step);
+    jac = SUNDenseMatrix(d.xc_total, d.xc_total, sun);
+    ls = SUNLinSol_Dense(nv, jac, sun);
+    check_cvode(CVodeSetLinearSolver(cvode, ls, jac), 0.0);
+  }
+
+  void check_cvode(int flag, double t) {
+    if (flag >= 0) return;
+    if (rhs_error) std::rethrow_exception(rhs_error);
+    std::string culprit;
+    if (!bad_derivative.empty()) {
+      culprit = bad_derivative;
+    } else if (cvode && CVodeGetEstLocalErrors(cvode, ele) == CV_SUCCESS &&
+               CVodeGetErrWeights(cvode, ewt) == CV_SUCCESS) {
+      // The state component with the largest weighted local error names the block.
+      double* e = N_VGetArrayPointer(ele);
+      double* w = N_VGetArrayPointer(ewt);
+      int worst = 0;
+      for (int i = 1; i < d.xc_total; ++i)
+        if (std::abs(e[i] * w[i]) > std::abs(e[worst] * w[worst])) worst = i;
+      for (const auto& slot : d.slots)
+        if (worst >= slot.xc_offset && worst < slot.xc_offset + slot.xc_size)
+          culprit = fmt::format("largest local error in block '{}' ({}), state {}", slot.name,
+                                slot.type, worst - slot.xc_offset);
+    }
+    throw RuntimeError(
+        fmt::format("solver {} failed at t = {} s: {}{}", solver_name(opt.solver), t,
+                    solver_message.empty() ? fmt::format("flag {}", flag) : solver_message,
+                    culprit.empty() ? "" : "; " + culprit));
+  }
+
+  void integrate(double t0, double t1, bool reinit) {
+    if (d.xc_total == 0 || t1 <= t0) return;
+    if (opt.solver == Solver::euler) {
+      auto steps = static_cast<long>(std::ceil((t1 - t0) / opt.step - 1e-9));
+      steps = std::max(1L, steps);
+      double h = (t1 - t0) / static_cast<double>(steps);
+      for (long k = 0; k < steps; ++k) {
+        double t = t0 + h * static_cast<double>(k);
+        if (rhs(t, xc.data(), dx_euler.data()) != 0)
+          throw RuntimeError(fmt::format("solver euler failed: {}", bad_derivative));
+        xc += h * dx_euler;
+      }
+      return;
+    }
+    if (reinit) {
+      check_cvode(CVodeReInit(cvode, t0, nv), t0);
+      ++stats.solver_restarts;
+    }
+    check_cvode(CVodeSetStopTime(cvode, t1), t0);
+    double tret = t0;
+    while (tret < t1) {
+      bad_derivative.clear();
+      int flag = CVode(cvode, t1, nv, &tret, CV_NORMAL);
+      check_cvode(flag, tret);
+      if (flag == CV_TSTOP_RETURN) break;
+    }
+  }
+
+  // ---- one instant on the time grid: outputs, log, discrete updates.
+  bool process_tick(std::int64_t tick, bool log_now) {
+    const double t = timebase->seconds(tick);
+    const auto& sched = timebase->schedules();
+    for (int s : d.order) {
+      auto& r = run[s];
+      if (r.schedule >= 0 && !sched[r.schedule].hits(tick)) continue;
+      call_output(s, t, xc.data());
+      check_outputs(s, t);
+      if (r.schedule >= 0) ++stats.sample_hits;
+    }
+    if (log_now && sink) {
+      for (std::size_t i = 0; i < columns.size(); ++i)
+        row[i] = run[columns[i].slot].y[columns[i].port][columns[i].index];
+      sink->row(t, row);
+    }
+    bool ode_input_changed = false;
+    for (std::size_t s = 0; s < run.size(); ++s) {
+      auto& r = run[s];
+      if (r.schedule < 0 || !sched[r.schedule].hits(tick)) continue;
+      if (d.slots[s].xd_size > 0) {
+        r.xd_next = r.xd;
+        try {
+          d.slots[s].block->update(context(static_cast<int>(s), t, xc.data()),
+                                   VecMap(r.xd_next.data(), r.xd_next.size()));
+        } catch (const RuntimeError&) {
+          throw;
+        } catch (const std::exception& e) {
+          block_failed(static_cast<int>(s), t, "update", e);
+        }
+        r.xd.swap(r.xd_next);
+      }
+      if (r.feeds_ode)
+        for (std::size_t p = 0; p < r.y.size(); ++p)
+          if (r.y[p] != r.held[p]) {
+            r.held[p] = r.y[p];
+            ode_input_changed = true;
+          }
+    }
+    check_states(t);
+    return ode_input_changed;
+  }
+
+  static bool stop_flag_set(const std::atomic<bool>* flag) {
+    return flag && flag->load(std::memory_order_relaxed);
+  }
+
+  double next_event(double t) const {
+    double ev = std::numeric_limits<double>::infinity();
+    for (int s : continuous_order) {
+      double e = d.slots[s].block->next_event(t);
+      if (e > t) ev = std::min(ev, e);  // an event at or before t is already past
+    }
+    return ev;
+  }
+};
+
+Simulator::Simulator(Diagram& diagram, SimOptions options)
+    : impl_(std::make_unique<Impl>(diagram, options)) {
+  if (!(options.duration > 0) || !std::isfinite(options.duration))
+    throw InputError(
+        fmt::format("time.duration must be positive and finite, got {}", options.duration));
+  if (options.solver == Solver::euler && !(options.step > 0))
+    throw InputError(fmt::format("time.step must be positive, got {}", options.step));
+  impl_->rebuild_timebase(100.0);
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::set_log(LogSink* sink, const LogSpec& spec) {
+  auto& I = *impl_;
+  if (!(spec.rate > 0) || !std::isfinite(spec.rate))
+    throw InputError(fmt::format("log.rate must be positive and finite, got {}", spec.rate));
+  I.rebuild_timebase(spec.rate);
+  I.sink = sink;
+  I.columns.clear();
+  std::vector<std::string> names;
+  auto add_port = [&](PortRef r, const std::string& name, int index) {
+    int size = I.d.slots[r.slot].out_sizes[r.port];
+    for (int i = 0; i < size; ++i) {
+      if (index >= 0 && i != index) continue;
+      I.columns.push_back({r.slot, r.port, i});
+      names.push_back(fmt::format("{}[{}]", name, i));
+    }
+  };
+  if (spec.signals.empty()) {
+    for (std::size_t s = 0; s < I.d.slots.size(); ++s)
+      for (std::size_t p = 0; p < I.d.slots[s].out_sizes.size(); ++p) {
+        PortRef r{static_cast<int>(s), static_cast<int>(p)};
+        add_port(r, I.d.output_name(r), -1);
+      }
+  }
+  for (const auto& sig : spec.signals) {
+    std::string ref = sig;
+    int index = -1;
+    if (auto b = sig.find('['); b != std::string::npos) {
+      if (sig.back() != ']')
+        throw InputError(
+            fmt::format("log signal '{}': expected 'block.port' or 'block.port[i]'", sig));
+      ref = sig.substr(0, b);
+      try {
+        index = std::stoi(sig.substr(b + 1, sig.size() - b - 2));
+      } catch (...) {
+        throw InputError(fmt::format("log signal '{}': bad element index", sig));
+      }
+    }
+    PortRef r = I.d.find_output(ref);
+    if (r.slot < 0) throw InputError(fmt::format("log signal '{}': no such output", sig));
+    int size = I.d.slots[r.slot].out_sizes[r.port];
+    if (index >= size || (index < 0 && sig.find('[') != std::string::npos))
+      throw InputError(
+          fmt::format("log signal '{}': element {} is out of range (size {})", sig, index, size));
+    add_port(r, ref, index);
+  }
+  I.row.assign(I.columns.size(), 0.0);
+  if (sink) sink->header(names);
+}
+
+RunStats Simulator::run() {
+  auto& I = *impl_;
+  I.stats = RunStats{};
+  const auto& sched = I.timebase->schedules();
+  const double duration = I.opt.duration;
+  const std::int64_t end_tick = I.timebase->floor_ticks(duration);
+  bool wall = I.opt.wall_clock;
+  for (const auto& slot : I.d.slots) wall = wall || slot.block->needs_wall_clock();
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  auto stop_all = [&](bool normal) {
+    for (auto& slot : I.d.slots) {
+      try {
+        slot.block->finish(normal);
+      } catch (...) {
+      }
+    }
+    if (I.sink) I.sink->flush();
+  };
+
+  try {
+    // Initial state and start-up.
+    for (std::size_t s = 0; s < I.run.size(); ++s) {
+      auto& slot = I.d.slots[s];
+      VecMap xc(I.xc.data() + slot.xc_offset, slot.xc_size);
+      VecMap xd(I.run[s].xd.data(), slot.xd_size);
+      slot.block->initial_state(xc, xd);
+      slot.block->start();
+    }
+    I.init_solver();
+
+    std::int64_t tick = 0;
+    double t = 0.0;
+    bool reinit = false;
+    I.process_tick(0, sched[I.log_schedule].hits(0));
+    for (;;) {
+      if (I.stop_flag_set(stop_)) {
+        I.stats.interrupted = true;
+        break;
+      }
+      std::int64_t next = std::numeric_limits<std::int64_t>::max();
+      for (const auto& s : sched) next = std::min(next, s.next_after(tick));
+      const bool last = next > end_tick;
+      const double t_next = last ? duration : I.timebase->seconds(next);
+      // Integrate to the next instant, stopping at events of continuous blocks.
+      while (t < t_next) {
+        double ev = I.next_event(t);
+        double stop = std::min(ev, t_next);
+        I.integrate(t, stop, reinit);
+        reinit = ev <= t_next;  // an output jumps at `stop`
+        t = stop;
+      }
+      if (last) {
+        I.check_states(t);
+        break;
+      }
+      if (wall) {
+        auto due = wall_start + std::chrono::duration<double>(t_next);
+        auto now = std::chrono::steady_clock::now();
+        if (now < due) {
+          std::this_thread::sleep_until(due);
+        } else {
+          double late = std::chrono::duration<double>(now - due).count();
+          I.stats.max_lateness = std::max(I.stats.max_lateness, late);
+          if (late > 0.5 * I.min_period) ++I.stats.overruns;
+        }
+      }
+      tick = next;
+      t = t_next;
+      if (I.process_tick(tick, sched[I.log_schedule].hits(tick))) reinit = true;
+      I.stats.t_end = t;
+    }
+    I.stats.t_end = t;
+    I.stats.completed = !I.stats.interrupted;
+  } catch (...) {
+    stop_all(false);
+    throw;
+  }
+  stop_all(I.stats.completed);
+  for (const auto& slot : I.d.slots)
+    for (auto& line : slot.block->report()) I.stats.reports.push_back(slot.name + ": " + line);
+  return I.stats;
+}
+
+const Vector& Simulator::output(const std::string& ref) const {
+  PortRef r = impl_->d.find_output(ref);
+  if (r.slot < 0) throw InputError(fmt::format("no output '{}'", ref));
+  return impl_->run[r.slot].y[r.port];
+}
+
+}  // namespace aidrive
