@@ -51,7 +51,7 @@ Vector broadcast(const Vector& v, int n) {
 void fail_port(const Params& p, const std::string& direction, const std::string& port,
                const std::string& message) {
   throw InputError(
-      fmt::format("block '{}' ({}): {} '{}': {}", p.block(), p.type(), direction, port, message),
+      fmt::format("block '{}' ({}): {} '{}' {}", p.block(), p.type(), direction, port, message),
       p.where(""));
 }
 

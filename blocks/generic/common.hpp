@@ -32,7 +32,7 @@ int broadcast_size(const Params& p, std::initializer_list<NamedVector> values);
 Vector broadcast(const Vector& v, int n);
 
 /// Throws an InputError naming the block, its type and the port:
-/// "block 'g' (gain): input 'in': <message>".
+/// "block 'g' (gain): input 'in' <message>".
 [[noreturn]] void fail_port(const Params& p, const std::string& direction, const std::string& port,
                             const std::string& message);
 

@@ -27,7 +27,10 @@ void Selector::configure(const std::vector<int>& in, const std::vector<int>&) {
 }
 
 void Selector::output(const Context& c, std::span<Vector> y) {
-  y[0] = c.u(0)(indices_);
+  // A loop: Eigen's indexed view c.u(0)(indices_) would copy the index list.
+  const Vector& u = c.u(0);
+  for (std::size_t j = 0; j < indices_.size(); ++j)
+    y[0][static_cast<Eigen::Index>(j)] = u[indices_[j]];
 }
 
 }  // namespace aidrive
