@@ -58,6 +58,20 @@ struct Loader {
   // A scalar's value: $reference, boolean, number or string.
   Value scalar(const YAML::Node& n, const std::string& loc, int depth) const {
     const std::string& s = n.Scalar();
+    if (s.size() > 2 && s[0] == '-' && s[1] == '$' && n.Tag() != "!") {
+      // "-$name": the negated parameter.
+      YAML::Node ref(s.substr(1));
+      Value v = scalar(ref, loc, depth);
+      if (auto* d = std::get_if<double>(&v.data))
+        *d = -*d;
+      else if (auto* vec = std::get_if<Eigen::VectorXd>(&v.data))
+        *vec = -*vec;
+      else if (auto* m = std::get_if<Eigen::MatrixXd>(&v.data))
+        *m = -*m;
+      else
+        throw InputError(fmt::format("'{}': only numbers can be negated", s), loc);
+      return v;
+    }
     if (!s.empty() && s[0] == '$' && n.Tag() != "!") {
       std::string name = s.substr(1);
       if (!params || !params.IsMap() || !params[name]) {
@@ -258,7 +272,7 @@ struct Loader {
     if (YAML::Node n = root["diagram"])
       out.name = string_of(n, path, "diagram");
     else
-      out.name = fs::path(path).stem().string();
+      out.name = path == "<string>" ? "diagram" : fs::path(path).stem().string();
     for (char c : out.name)
       if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
         fail(root["diagram"], path,
@@ -289,8 +303,9 @@ struct Loader {
         std::string file = param_file.count(key) ? param_file[key] : path;
         bool known = false;
         for (const auto& pd : entry->doc.params) known = known || pd.name == key;
-        std::string loc = override_where.count(name + "." + key) ? override_where[name + "." + key]
-                                                                 : where(pkv.first, file);
+        std::string loc = override_where.count(name + "." + key)
+                              ? override_where[name + "." + key]
+                              : where(pkv.first.Mark().is_null() ? pkv.second : pkv.first, file);
         if (!known) {
           std::vector<std::string> names;
           for (const auto& pd : entry->doc.params) names.push_back(pd.name);

@@ -42,7 +42,7 @@ namespace {
 std::int64_t lcm_checked(std::int64_t a, std::int64_t b, const std::string& what) {
   std::int64_t g = std::gcd(a, b);
   __int128 l = static_cast<__int128>(a / g) * b;
-  if (l > static_cast<__int128>(1) << 50)
+  if (l > static_cast<__int128>(1000000000000))  // 1e12 ticks/s: int64 lasts 100 days
     throw InputError(fmt::format("{}: the rates have no common time base (tick too fine)", what));
   return static_cast<std::int64_t>(l);
 }

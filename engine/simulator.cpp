@@ -297,12 +297,13 @@ struct Simulator::Impl {
                     culprit.empty() ? "" : "; " + culprit));
   }
 
-  void integrate(double t0, double t1, bool reinit) {
+  // `span` is t1 - t0 computed exactly from ticks where the caller knows it.
+  void integrate(double t0, double t1, bool reinit, double span) {
     if (d.xc_total == 0 || t1 <= t0) return;
     if (opt.solver == Solver::euler) {
-      auto steps = static_cast<long>(std::ceil((t1 - t0) / opt.step - 1e-9));
+      auto steps = static_cast<long>(std::ceil(span / opt.step - 1e-9));
       steps = std::max(1L, steps);
-      double h = (t1 - t0) / static_cast<double>(steps);
+      double h = span / static_cast<double>(steps);
       for (long k = 0; k < steps; ++k) {
         double t = t0 + h * static_cast<double>(k);
         if (rhs(t, xc.data(), dx_euler.data()) != 0)
@@ -491,7 +492,8 @@ RunStats Simulator::run() {
       while (t < t_next) {
         double ev = I.next_event(t);
         double stop = std::min(ev, t_next);
-        I.integrate(t, stop, reinit);
+        const bool whole = stop == t_next && t == I.timebase->seconds(tick) && !last;
+        I.integrate(t, stop, reinit, whole ? I.timebase->seconds(next - tick) : stop - t);
         reinit = ev <= t_next;  // an output jumps at `stop`
         t = stop;
       }

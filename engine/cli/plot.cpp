@@ -47,6 +47,7 @@ void plot_log(const std::string& log_path, const std::vector<PlotPanel>& panels,
   std::string script = fmt::format(
       "set terminal pngcairo size 1100,{} noenhanced font ',10'\n"
       "set output \"{}\"\nset datafile separator ','\nset grid\nset key outside right top\n"
+      "set lmargin at screen 0.07\nset rmargin at screen 0.78\n"
       "set multiplot layout {},1{}\n",
       std::max(300, 260 * static_cast<int>(panels.size())), png_path, panels.size(),
       title.empty() ? "" : fmt::format(" title \"{}\"", title));

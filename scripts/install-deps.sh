@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs every build, test and plotting dependency from Debian 12 packages.
+# Run as root on a fresh Debian 12 machine (no other download is needed).
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libsundials-dev libfmt-dev catch2 libyaml-cpp-dev libcli11-dev
+  gnuplot-nox
+  ros-core-dev libsensor-msgs-dev python3-genmsg python3-gencpp
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "aidrive: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "aidrive: all Debian dependencies are installed"
+fi

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# One command from a fresh clone: install the Debian dependencies, build, and
+# run the main job (a simulated hierarchical Jackal run that writes its log and
+# figure under runs/).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+jobs=${AIDRIVE_JOBS:-$(nproc)}
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo
+cmake --build build -j"$jobs"
+main_job=diagrams/hierarchical.yaml
+[ -f "$main_job" ] || main_job=examples/two_layer.yaml
+./build/engine/cli/aidrive run "$main_job"

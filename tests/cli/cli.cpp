@@ -1,0 +1,152 @@
+// The aidrive command as a user runs it: exit codes, outputs, help, signals.
+#include <sys/wait.h>
+
+#include <array>
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/csv_log.hpp"
+#include "tests/support/sim_helpers.hpp"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+Result sh(const std::string& args) {
+  std::string cmd = std::string(AIDRIVE_CLI) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string tmpdir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("aidrive_cli_" + name);
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+std::string example(const std::string& f) {
+  return aidrive::test::source_path("examples/" + f);
+}
+
+}  // namespace
+
+TEST_CASE("aidrive run writes a log and the diagram's figure", "[cli]") {
+  auto dir = tmpdir("run");
+  auto r = sh("run " + example("damped_oscillator.yaml") + " --out " + dir);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Contains("log: " + dir + "/log.csv"));
+  auto log = aidrive::read_csv_log(dir + "/log.csv");
+  CHECK(log.rows() == 1001);
+  CHECK(log.columns().front() == "force.out[0]");
+  CHECK(fs::file_size(dir + "/figure.png") > 10000);
+}
+
+TEST_CASE("aidrive run applies --set overrides", "[cli]") {
+  auto dir = tmpdir("set");
+  auto r = sh("run " + example("damped_oscillator.yaml") +
+              " --set force.after=2 --set time.duration=3 --no-plot --out " + dir);
+  REQUIRE(r.code == 0);
+  auto log = aidrive::read_csv_log(dir + "/log.csv");
+  CHECK(log.t().back() == 3.0);
+  CHECK(log.column("force.out[0]").back() == 2.0);
+  CHECK_FALSE(fs::exists(dir + "/figure.png"));
+}
+
+TEST_CASE("bad input exits 2 with the place named", "[cli]") {
+  auto dir = tmpdir("bad");
+  std::ofstream(dir + "/bad.yaml") << "blocks:\n  g: {type: gain, k: 2}\n";
+  auto r = sh("run " + dir + "/bad.yaml --out " + dir);
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Contains("bad.yaml:2:3") && Contains("not connected"));
+  CHECK(sh("run /nonexistent.yaml").code == 2);
+  CHECK(sh("run " + example("damped_oscillator.yaml") + " --set nothing").code == 2);
+  CHECK(sh("frobnicate").code == 2);
+  CHECK(sh("run").code == 2);
+}
+
+TEST_CASE("a runtime failure exits 1 and keeps the log", "[cli]") {
+  auto dir = tmpdir("diverge");
+  std::ofstream(dir + "/d.yaml")
+      << "time: {duration: 100, solver: euler, step: 0.01}\nblocks:\n  u: {type: constant, value: "
+         "0}\n"
+         "  grow: {type: state_space, A: [[40]], B: [[0]], C: [[1]], initial: [1]}\n"
+         "wires: [u.out -> grow.in]\nlog: {rate: 10}\n";
+  auto r = sh("run " + dir + "/d.yaml --out " + dir);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.out, Contains("grow") && Contains("non-finite"));
+  auto log = aidrive::read_csv_log(dir + "/log.csv");
+  CHECK(log.rows() > 3);
+}
+
+TEST_CASE("SIGINT stops a run with exit 130 and a log whose rows are all complete", "[cli]") {
+  auto dir = tmpdir("sigint");
+  std::string cmd = "timeout --preserve-status -s INT 1 " + std::string(AIDRIVE_CLI) + " run " +
+                    example("damped_oscillator.yaml") +
+                    " --wall-clock --set time.duration=30 --out " + dir + " > /dev/null 2>&1";
+  int status = std::system(cmd.c_str());
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  std::ifstream in(dir + "/log.csv");
+  std::string line;
+  std::getline(in, line);
+  const auto commas = std::count(line.begin(), line.end(), ',');
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    CHECK(std::count(line.begin(), line.end(), ',') == commas);
+  }
+  CHECK(rows > 20);    // about 1 s of a 100 Hz log
+  CHECK(rows < 1000);  // and not the whole 30 s
+}
+
+TEST_CASE("aidrive check prints blocks, rates, state sizes and the order", "[cli]") {
+  auto r = sh("check " + example("damped_oscillator.yaml"));
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Contains("execution order") && Contains("sampled") && Contains("20 Hz") &&
+                        Contains("xc 2") && Contains("2 continuous states"));
+  CHECK(r.out.find("force") < r.out.find("plant       "));
+}
+
+TEST_CASE("aidrive blocks documents every registered type", "[cli]") {
+  auto r = sh("blocks");
+  REQUIRE(r.code == 0);
+  for (const auto& type : aidrive::test::all_blocks().types())
+    CHECK_THAT(r.out, Contains(type + "\n"));
+  auto one = sh("blocks gain");
+  CHECK_THAT(one.out, Contains("k") && Contains("inputs"));
+  CHECK(sh("blocks nosuch").code == 2);
+}
+
+TEST_CASE("aidrive plot draws chosen signals, and names unknown ones", "[cli]") {
+  auto dir = tmpdir("plot");
+  REQUIRE(sh("run " + example("damped_oscillator.yaml") + " --no-plot --out " + dir).code == 0);
+  auto r = sh("plot " + dir + "/log.csv --signals plant.out,force.out[0] --out " + dir + "/p.png");
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK(fs::file_size(dir + "/p.png") > 10000);
+  auto bad = sh("plot " + dir + "/log.csv --signals plant.nope");
+  CHECK(bad.code == 2);
+  CHECK_THAT(bad.out, Contains("plant.nope"));
+}
+
+TEST_CASE("--help tells every subcommand", "[cli]") {
+  auto r = sh("--help");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Contains("run") && Contains("check") && Contains("blocks") && Contains("plot"));
+  CHECK_THAT(sh("run --help").out, Contains("--set") && Contains("--out"));
+}

@@ -1,0 +1,189 @@
+// Every malformed diagram is an InputError naming the place and what was expected.
+#include <catch2/catch.hpp>
+#include <fstream>
+
+#include "engine/errors.hpp"
+#include "tests/support/sim_helpers.hpp"
+
+using aidrive::InputError;
+using aidrive::test::all_blocks;
+using Catch::Matchers::Contains;
+
+namespace {
+void load(const std::string& yaml, const std::vector<aidrive::Override>& o = {}) {
+  aidrive::load_diagram_string(yaml, all_blocks(), o, "d.yaml");
+}
+const char* good = R"(
+blocks:
+  c: {type: constant, value: [1, 2]}
+  g: {type: gain, k: 2}
+wires: [c.out -> g.in]
+)";
+}  // namespace
+
+TEST_CASE("a good diagram loads", "[engine][input]") {
+  CHECK_NOTHROW(load(good));
+}
+
+TEST_CASE("a YAML syntax error names line and column", "[engine][input]") {
+  CHECK_THROWS_WITH(load("blocks:\n  c: {type: constant, value: [1, 2}\n"),
+                    Contains("d.yaml:2:") && Contains("YAML syntax error"));
+}
+
+TEST_CASE("an empty file or one that is not a mapping is rejected", "[engine][input]") {
+  CHECK_THROWS_WITH(load(""), Contains("empty"));
+  CHECK_THROWS_WITH(load("- a\n- b\n"), Contains("must be a mapping"));
+  CHECK_THROWS_WITH(load("diagram: x\n"), Contains("'blocks'"));
+}
+
+TEST_CASE("a missing file is rejected", "[engine][input]") {
+  CHECK_THROWS_AS(aidrive::load_diagram_file("/nonexistent/x.yaml", all_blocks()), InputError);
+  CHECK_THROWS_WITH(aidrive::load_diagram_file("/nonexistent/x.yaml", all_blocks()),
+                    Contains("does not exist"));
+}
+
+TEST_CASE("an unknown block type lists the known ones", "[engine][input]") {
+  CHECK_THROWS_WITH(load("blocks:\n  c: {type: constnt}\n"),
+                    Contains("d.yaml:2:") && Contains("unknown block type 'constnt'") &&
+                        Contains("constant") && Contains("gain"));
+}
+
+TEST_CASE("unknown and missing parameters are named", "[engine][input]") {
+  CHECK_THROWS_WITH(
+      load("blocks:\n  c: {type: constant, valu: 1}\n"),
+      Contains("unknown parameter 'valu'") && Contains("known: value") && Contains("d.yaml:2:"));
+  CHECK_THROWS_WITH(load("blocks:\n  c: {type: constant}\n"),
+                    Contains("'c'") && Contains("'value'") && Contains("missing"));
+}
+
+TEST_CASE("wires to missing blocks or ports are named", "[engine][input]") {
+  std::string base = "blocks:\n  c: {type: constant, value: 1}\n  g: {type: gain, k: 2}\nwires:\n";
+  CHECK_THROWS_WITH(load(base + "  - c.out -> h.in\n"),
+                    Contains("no block named 'h'") && Contains("d.yaml:5:"));
+  CHECK_THROWS_WITH(load(base + "  - c.out -> g.inn\n"),
+                    Contains("no input port 'inn'") && Contains("its inputs: in"));
+  CHECK_THROWS_WITH(load(base + "  - c.oot -> g.in\n"), Contains("no output port 'oot'"));
+  CHECK_THROWS_WITH(load(base + "  - c.out g.in\n"),
+                    Contains("expected 'block.port -> block.port'"));
+}
+
+TEST_CASE("a size mismatch names both ends of the wire", "[engine][input]") {
+  CHECK_THROWS_WITH(load("blocks:\n  c: {type: constant, value: [1, 2, 3]}\n"
+                         "  g: {type: gain, k: [[1, 0], [0, 1]]}\nwires: [c.out -> g.in]\n"),
+                    Contains("c.out -> g.in") && Contains("3") && Contains("2"));
+}
+
+TEST_CASE("an unconnected input is rejected", "[engine][input]") {
+  CHECK_THROWS_WITH(load("blocks:\n  g: {type: gain, k: 2}\n"),
+                    Contains("'g.in'") && Contains("not connected"));
+}
+
+TEST_CASE("an input wired twice is rejected", "[engine][input]") {
+  CHECK_THROWS_WITH(
+      load("blocks:\n  a: {type: constant, value: 1}\n  b: {type: constant, value: 2}\n"
+           "  g: {type: gain, k: 2}\nwires: [a.out -> g.in, b.out -> g.in]\n"),
+      Contains("'g.in' is wired twice") && Contains("a.out -> g.in"));
+}
+
+TEST_CASE("duplicate block names are rejected", "[engine][input]") {
+  CHECK_THROWS_WITH(load("blocks:\n  a: {type: constant, value: 1}\n  a: {type: clock}\n"),
+                    Contains("duplicate block name 'a'"));
+}
+
+TEST_CASE("an undefined $name is named with the defined ones", "[engine][input]") {
+  CHECK_THROWS_WITH(load("params: {k: 2}\nblocks:\n  c: {type: constant, value: $kk}\n"),
+                    Contains("'$kk'") && Contains("$k") && Contains("d.yaml:3:"));
+}
+
+TEST_CASE("$name references resolve, also inside lists", "[engine][input]") {
+  auto r = aidrive::test::run_yaml(
+      "params: {k: 2, v: [1, 2]}\ntime: {duration: 0.1}\nblocks:\n  c: {type: constant, value: "
+      "[$k, 3]}\n"
+      "  d: {type: constant, value: $v}\nlog: {rate: 10}\n");
+  CHECK(r.log.column("c.out[0]")[0] == 2);
+  CHECK(r.log.column("d.out[1]")[0] == 2);
+}
+
+TEST_CASE("non-positive rates and durations are rejected", "[engine][input]") {
+  CHECK_THROWS_WITH(load(std::string(good) + "time: {duration: 0}\n"),
+                    Contains("time.duration must be positive"));
+  CHECK_THROWS_WITH(load(std::string(good) + "time: {duration: -1}\n"), Contains("positive"));
+  CHECK_THROWS_WITH(
+      load("blocks:\n  c: {type: clock}\n  z: {type: zoh, rate: 0}\nwires: [c.out -> z.in]\n"),
+      Contains("'z'") && Contains("rate"));
+  CHECK_THROWS_WITH(load(std::string(good) + "log: {rate: -5}\n"),
+                    Contains("log.rate must be positive"));
+}
+
+TEST_CASE("non-finite numbers are rejected", "[engine][input]") {
+  CHECK_THROWS_WITH(load("blocks:\n  c: {type: constant, value: .nan}\n"), Contains("non-finite"));
+  CHECK_THROWS_WITH(load("blocks:\n  c: {type: constant, value: [1, -.inf]}\n"),
+                    Contains("non-finite"));
+  CHECK_THROWS_WITH(load("blocks:\n  c: {type: constant, value: 1e999}\n"),
+                    Contains("out of range"));
+}
+
+TEST_CASE("log signals that do not exist are named", "[engine][input]") {
+  CHECK_THROWS_WITH(load(std::string(good) + "log: {signals: [g.outt]}\n"),
+                    Contains("'g.outt' does not exist") && Contains("has outputs: out"));
+  CHECK_THROWS_WITH(load(std::string(good) + "log: {signals: [q.out]}\n"), Contains("'q.out'"));
+}
+
+TEST_CASE("unknown sections and time keys are rejected", "[engine][input]") {
+  CHECK_THROWS_WITH(load(std::string(good) + "tim: {duration: 1}\n"),
+                    Contains("unknown section 'tim'"));
+  CHECK_THROWS_WITH(load(std::string(good) + "time: {durations: 1}\n"), Contains("time.durations"));
+  CHECK_THROWS_WITH(load(std::string(good) + "time: {solver: rk4}\n"),
+                    Contains("unknown solver 'rk4'"));
+}
+
+TEST_CASE("an algebraic loop is rejected with its path", "[engine][input]") {
+  CHECK_THROWS_WITH(
+      load("blocks:\n  a: {type: gain, k: 2}\n  b: {type: gain, k: 3}\n"
+           "  c: {type: constant, value: 1}\n  s: {type: sum, signs: '+-'}\n"
+           "wires: [c.out -> s.in1, b.out -> s.in2, s.out -> a.in, a.out -> b.in]\n"),
+      Contains("algebraic loop") && (Contains("s.out -> a.in -> a.out -> b.in -> b.out -> s.in2") ||
+                                     Contains("a.out -> b.in -> b.out -> s.in2 -> s.out -> a.in") ||
+                                     Contains("b.out -> s.in2 -> s.out -> a.in -> a.out -> b.in")));
+}
+
+TEST_CASE("a loop through a block without feedthrough is not algebraic", "[engine][input]") {
+  CHECK_NOTHROW(
+      load("blocks:\n  a: {type: gain, k: -2}\n  x: {type: integrator, initial: [1, 2]}\n"
+           "wires: [x.out -> a.in, a.out -> x.in]\n"));
+}
+
+TEST_CASE("overrides replace scalars, vectors, strings, booleans and time", "[engine][input]") {
+  const std::string yaml =
+      "time: {duration: 1}\nblocks:\n  c: {type: constant, value: 1}\n"
+      "  s: {type: step, time: 0.5, before: [0, 0, 0], after: [1, 1, 1]}\n"
+      "log: {rate: 10}\n";
+  auto r = aidrive::test::run_yaml(
+      yaml, {aidrive::parse_override("c.value=4"), aidrive::parse_override("s.after=[0.2,0,0.4]"),
+             aidrive::parse_override("time.duration=2")});
+  CHECK(r.log.t().back() == 2.0);
+  CHECK(r.log.column("c.out[0]").back() == 4);
+  CHECK(r.log.column("s.out[2]").back() == 0.4);
+  CHECK(r.log.column("s.out[2]").front() == 0);
+  CHECK_THROWS_WITH(load(yaml, {aidrive::parse_override("q.value=1")}), Contains("no block 'q'"));
+  CHECK_THROWS_WITH(load(yaml, {aidrive::parse_override("c.valu=1")}),
+                    Contains("--set c.valu") && Contains("unknown parameter"));
+  CHECK_THROWS_WITH(aidrive::parse_override("cvalue=1"), Contains("block.param"));
+  CHECK_THROWS_WITH(aidrive::parse_override("c.value"), Contains("key=value"));
+}
+
+TEST_CASE("include merges a parameter file under the block's own entries", "[engine][input]") {
+  std::string dir = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp");
+  std::string inc = dir + "/aidrive_include_test.yaml";
+  std::ofstream(inc) << "value: [7, 8]\n";
+  auto r = aidrive::test::run_yaml(
+      "time: {duration: 0.1}\nblocks:\n  c: {type: constant, include: " + inc +
+      "}\n  d: {type: constant, include: " + inc + ", value: 3}\nlog: {rate: 10}\n");
+  CHECK(r.log.column("c.out[1]")[0] == 8);
+  CHECK(r.log.column("d.out[0]")[0] == 3);
+  std::ofstream(inc) << "valu: [7, 8]\n";
+  CHECK_THROWS_WITH(load("blocks:\n  c: {type: constant, include: " + inc + ", value: 1}\n"),
+                    Contains(inc + ":1:") && Contains("unknown parameter 'valu'"));
+  CHECK_THROWS_WITH(load("blocks:\n  c: {type: constant, include: nothere.yaml}\n"),
+                    Contains("cannot open included file"));
+}

@@ -1,0 +1,95 @@
+// Integration accuracy of the engine's solvers on systems with known solutions.
+#include <fmt/format.h>
+
+#include <catch2/catch.hpp>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "tests/support/sim_helpers.hpp"
+
+using aidrive::test::run_yaml;
+
+namespace {
+const char* damped = R"(
+diagram: damped
+time: {duration: 5.0, solver: SOLVER, rtol: 1.0e-10, atol: 1.0e-12}
+blocks:
+  u:   {type: constant, value: 0}
+  sys: {type: state_space, A: [[0, 1], [-4, -0.4]], B: [[0], [1]], C: [[1, 0], [0, 1]], initial: [1, 0.5]}
+wires: [u.out -> sys.in]
+log: {rate: 20, signals: [sys.out]}
+)";
+
+std::string with_solver(const std::string& solver) {
+  std::string s = damped;
+  s.replace(s.find("SOLVER"), 6, solver);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("CVODE matches the matrix exponential of a damped 2-state system", "[engine][solver]") {
+  Eigen::Matrix2d A;
+  A << 0, 1, -4, -0.4;
+  const Eigen::Vector2d x0(1, 0.5);
+  for (const char* solver : {"cvode-bdf", "cvode-adams"}) {
+    INFO(solver);
+    auto r = run_yaml(with_solver(solver));
+    REQUIRE(r.log.rows() == 101);
+    double worst = 0;
+    for (std::size_t k = 0; k < r.log.rows(); ++k) {
+      const double t = r.log.t()[k];
+      Eigen::Matrix2d At = A * t;
+      Eigen::Vector2d exact = At.exp() * x0;
+      Eigen::Vector2d got(r.log.column("sys.out[0]")[k], r.log.column("sys.out[1]")[k]);
+      worst = std::max(worst, (got - exact).norm() / std::max(exact.norm(), 1e-3));
+    }
+    CHECK(worst < 1e-6);
+  }
+}
+
+TEST_CASE("euler reproduces the hand-computed forward Euler recurrence exactly",
+          "[engine][solver]") {
+  auto r = run_yaml(R"(
+time: {duration: 2.0, solver: euler, step: 0.1}
+blocks:
+  u:   {type: constant, value: 0.5}
+  sys: {type: state_space, A: [[-1.5]], B: [[2]], C: [[1]], initial: [3]}
+wires: [u.out -> sys.in]
+log: {rate: 10, signals: [sys.out]}
+)");
+  const auto& y = r.log.column("sys.out[0]");
+  REQUIRE(y.size() == 21);
+  double x = 3, h = 0.1;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    CHECK(y[k] == x);  // bit-exact
+    x = x + h * (-1.5 * x + 2 * 0.5);
+  }
+}
+
+TEST_CASE("euler substeps a log interval longer than its step", "[engine][solver]") {
+  auto r = run_yaml(R"(
+time: {duration: 1.0, solver: euler, step: 0.025}
+blocks:
+  u:   {type: constant, value: 0}
+  sys: {type: state_space, A: [[-2]], B: [[0]], C: [[1]], initial: [1]}
+wires: [u.out -> sys.in]
+log: {rate: 10, signals: [sys.out]}
+)");
+  // 4 Euler steps of 0.025 per logged row of 0.1 s.
+  const auto& y = r.log.column("sys.out[0]");
+  REQUIRE(y.size() == 11);
+  CHECK(y[10] == Approx(std::pow(1 - 2 * 0.025, 40)).epsilon(1e-12));
+}
+
+TEST_CASE("a step's jump is hit exactly by the solver, not smeared over a step",
+          "[engine][solver]") {
+  // dx = step(t - 0.3333): x(1) = 1 - 0.3333 exactly, whatever the solver's steps.
+  auto r = run_yaml(R"(
+time: {duration: 1.0, solver: cvode-adams, rtol: 1.0e-10, atol: 1.0e-12}
+blocks:
+  s: {type: step, time: 0.3333, before: 0, after: 1}
+  x: {type: integrator, initial: 0}
+wires: [s.out -> x.in]
+log: {rate: 10, signals: [x.out]}
+)");
+  CHECK(r.log.column("x.out[0]").back() == Approx(1 - 0.3333).epsilon(1e-9));
+}
