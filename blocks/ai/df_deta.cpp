@@ -1,0 +1,35 @@
+#include "blocks/ai/df_deta.hpp"
+
+namespace aidrive {
+
+namespace {
+LayerModel parse(const Params& p) {
+  LayerModel m;
+  m.n_x = parse_count(p, "n_x");
+  m.order = parse_order(p);
+  m.tau = parse_tau(p);
+  m.pi_x = parse_precision(p, "pi_x", "sigma_x", m.n_x, m.order);
+  return m;
+}
+}  // namespace
+
+DfDeta::DfDeta(const Params& p) : m_(parse(p)), w_(m_) {
+  add_input("eps_x", m_.len(m_.n_x), "eps_x~ (only order 0 is used)");
+  add_output("up", m_.n_x, "dF/d eta, the message to the layer above");
+}
+
+void DfDeta::output(const Context& c, std::span<Vector> y) {
+  gc::weight(m_.pi_x, c.u(0), w_.xi_x);
+  layer_up(m_, w_, y[0]);  // eq. 5.4
+}
+
+BlockDoc df_deta_doc() {
+  return {"df_deta",
+          "Message to the layer above (eq. 5.4, 6.1): dF/d eta = -(1/tau) Pi_x^(0) eps_x^(0), "
+          "what a layer's up port outputs",
+          model_param_docs({"n_x", "order", "tau", "pi_x", "sigma_x"}),
+          {{"eps_x", "n_x*(order+1)", "eps_x~"}},
+          {{"up", "n_x", "dF/d eta (order 0)"}}};
+}
+
+}  // namespace aidrive

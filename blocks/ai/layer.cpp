@@ -1,0 +1,110 @@
+#include "blocks/ai/layer.hpp"
+
+#include <fmt/format.h>
+
+namespace aidrive {
+
+Layer::Layer(const Params& p) : m_(parse_layer_model(p)), w_(m_) {
+  const int lx = m_.len(m_.n_x), lv = m_.len(m_.n_v);
+  state_size_ = lx + lv + m_.n_a;
+  dx_ = Vector::Zero(state_size_);
+  if (discrete()) set_sample_time(SampleTime::discrete(m_.rate));
+
+  in_prior_ =
+      add_input("prior", m_.n_x, "eta: prior on mu_x (order 0), e.g. the down of the layer above");
+  if (m_.n_y > 0)
+    in_y_ = add_input("y", m_.len(m_.n_y), "generalized observations y~ (order-major)");
+  if (m_.n_v > 0)
+    in_below_ =
+        add_input("below", m_.n_v, "message dF_{h-1}/d eta_{h-1} from the layer below (its up)");
+
+  out_mu_x_ = add_output("mu_x", lx, "generalized hidden state beliefs mu_x~");
+  if (m_.n_v > 0) {
+    out_mu_v_ = add_output("mu_v", lv, "generalized causal state beliefs mu_v~");
+    out_down_ = add_output("down", m_.n_v, "order 0 of mu_v: the prior of the layer below");
+  }
+  if (m_.n_a > 0) out_action_ = add_output("action", m_.n_a, "actions a, within [a_min, a_max]");
+  out_F_ = add_output("free_energy", 1, "F_h of this layer (eq. 5.1)");
+  out_up_ =
+      add_output("up", m_.n_x, "dF_h/d eta_h = -(1/tau) Pi_x^(0) eps_x^(0): to the layer above");
+}
+
+bool Layer::feedthrough(int out, int in) const {
+  if (out == out_up_) return in == in_prior_;  // eps_x^(0) holds eta (eq. 4.9)
+  if (out == out_F_) return in == in_prior_ || in == in_y_;
+  return false;  // beliefs and actions are states; nothing depends on `below` at once
+}
+
+void Layer::initial_state(VecMap xc, VecMap xd) const {
+  VecMap& x = discrete() ? xd : xc;
+  const int lx = m_.len(m_.n_x), lv = m_.len(m_.n_v);
+  x.segment(0, lx) = m_.mu_x0;
+  x.segment(lx, lv) = m_.mu_v0;
+  x.segment(lx + lv, m_.n_a) = m_.a0;
+}
+
+void Layer::output(const Context& c, std::span<Vector> y) {
+  const ConstVecMap& x = state(c);
+  const int lx = m_.len(m_.n_x), lv = m_.len(m_.n_v);
+  const auto mu_x = x.segment(0, lx);
+  const auto mu_v = x.segment(lx, lv);
+  y[out_mu_x_] = mu_x;
+  if (m_.n_v > 0) {
+    y[out_mu_v_] = mu_v;
+    y[out_down_] = mu_v.head(m_.n_v);
+  }
+  if (m_.n_a > 0) y[out_action_] = x.segment(lx + lv, m_.n_a).cwiseMax(m_.a_min).cwiseMin(m_.a_max);
+  layer_errors(m_, mu_x, mu_v, c.u(in_prior_), input_or_empty(c, in_y_), w_);
+  y[out_F_][0] = layer_free_energy(m_, w_);
+  layer_up(m_, w_, y[out_up_]);
+}
+
+void Layer::rhs(const Context& c, VecMap dx) {
+  layer_rhs(m_, state(c), c.u(in_prior_), input_or_empty(c, in_y_), input_or_empty(c, in_below_),
+            w_, dx);
+}
+
+void Layer::derivatives(const Context& c, VecMap dxc) {
+  rhs(c, dxc);
+}
+
+void Layer::update(const Context& c, VecMap xd_next) {
+  rhs(c, VecMap(dx_.data(), dx_.size()));
+  xd_next += dx_ / m_.rate;  // forward Euler, h = 1/rate
+  auto a = xd_next.tail(m_.n_a);
+  a = a.cwiseMax(m_.a_min).cwiseMin(m_.a_max);  // clamp the state: no windup
+}
+
+BlockDoc layer_doc() {
+  BlockDoc doc;
+  doc.type = "layer";
+  doc.summary =
+      "One active inference layer (thesis ch. 5.1): beliefs mu_x~ about hidden states pulled "
+      "to a prior by f = (eta - mu_x)/tau, optional observations y~ = G_y mu_x~, causal states "
+      "mu_v~ ~ G_v mu_x~ passed down, actions a; gradient descent on F (DESIGN.md §4)";
+  doc.params = model_param_docs({"n_x",     "order",   "tau",     "kappa_x", "pi_x",
+                                 "sigma_x", "mu_x0",   "n_y",     "G_y",     "G_y_kinematics",
+                                 "pi_y",    "sigma_y", "n_v",     "G_v",     "G_v_kinematics",
+                                 "pi_v",    "sigma_v", "kappa_v", "c",       "mu_v0",
+                                 "dy_dv",   "n_a",     "dy_da",   "kappa_a", "a_min",
+                                 "a_max",   "a0",      "r",       "b",       "alpha",
+                                 "rate"});
+  doc.inputs = {
+      {"prior", "n_x", "eta, the prior on mu_x (order 0; higher orders are zero)"},
+      {"y", "n_y*(order+1)", "generalized observations (only with n_y/G_y), e.g. a generalizer"},
+      {"below", "n_v", "message from the layer below (its up; only with causal states)"},
+  };
+  doc.outputs = {
+      {"mu_x", "n_x*(order+1)", "generalized beliefs mu_x~ (state)"},
+      {"mu_v", "n_v*(order+1)", "generalized causal states mu_v~ (state; only with n_v)"},
+      {"down", "n_v", "order 0 of mu_v: the prior of the layer below (state; only with n_v)"},
+      {"action", "n_a", "actions, clamped to [a_min, a_max] (state; only with n_a)"},
+      {"free_energy", "1", "F_h (eq. 5.1); direct feedthrough of prior and y"},
+      {"up", "n_x",
+       "dF_h/d eta_h = -(1/tau) Pi_x^(0) eps_x^(0), for the layer above's below; direct "
+       "feedthrough of prior"},
+  };
+  return doc;
+}
+
+}  // namespace aidrive

@@ -1,0 +1,45 @@
+// The thesis' building block (ch. 5.1, fig. 5.1-5.3): one active inference layer
+// with hidden states, optional observations, optional causal states passed down
+// as the prior of the layer below, optional actions. Layers stack to any depth
+// with two wires: top.down -> bottom.prior and bottom.up -> top.below.
+#pragma once
+
+#include "blocks/ai/layer_model.hpp"
+#include "engine/block.hpp"
+#include "engine/registry.hpp"
+
+namespace aidrive {
+
+class Layer : public Block {
+ public:
+  explicit Layer(const Params& p);
+
+  int continuous_state_size() const override { return discrete() ? 0 : state_size_; }
+  int discrete_state_size() const override { return discrete() ? state_size_ : 0; }
+  bool feedthrough(int out, int in) const override;
+  void initial_state(VecMap xc, VecMap xd) const override;
+  void output(const Context& c, std::span<Vector> y) override;
+  void derivatives(const Context& c, VecMap dxc) override;
+  void update(const Context& c, VecMap xd_next) override;
+
+  const LayerModel& model() const { return m_; }
+
+ private:
+  bool discrete() const { return m_.rate > 0; }
+  const ConstVecMap& state(const Context& c) const { return discrete() ? c.xd : c.xc; }
+  const Vector& input_or_empty(const Context& c, int index) const {
+    return index >= 0 ? c.u(static_cast<std::size_t>(index)) : empty_;
+  }
+  void rhs(const Context& c, VecMap dx);
+
+  LayerModel m_;
+  LayerWork w_;
+  Vector empty_, dx_;
+  int state_size_ = 0;
+  int in_prior_ = -1, in_y_ = -1, in_below_ = -1;
+  int out_mu_x_ = -1, out_mu_v_ = -1, out_down_ = -1, out_action_ = -1, out_F_ = -1, out_up_ = -1;
+};
+
+BlockDoc layer_doc();
+
+}  // namespace aidrive

@@ -1,0 +1,356 @@
+#include "blocks/ai/layer_model.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "blocks/ai/kinematic_map.hpp"
+#include "engine/errors.hpp"
+
+namespace aidrive {
+
+namespace {
+
+const std::map<std::string, ParamDoc>& catalogue() {
+  static const std::map<std::string, ParamDoc> docs = [] {
+    const std::vector<ParamDoc> list = {
+        {"n_x", "", "number of hidden states mu_x (order 0 components)"},
+        {"order", "", "embedding order p, 0..6: generalized vectors carry orders 0..p"},
+        {"tau", "1", "time constant of the attractor f(mu_x) = (eta - mu_x)/tau (eq. 4.1, 2.12)"},
+        {"kappa_x", "1", "learning rate of the hidden states (eq. 2.13, 5.5)"},
+        {"pi_x", "1",
+         "PRECISIONS Pi_x (inverse variances) of eps_x: a number for every order, a list of "
+         "order+1 numbers (one per order), or a list of n_x*(order+1) (the full diagonal, "
+         "order-major); at most one of pi_x, sigma_x"},
+        {"sigma_x", "none (pi_x is used)",
+         "VARIANCES Sigma_x = Pi_x^-1 (eq. 2.17), same forms as pi_x; the thesis tunes higher "
+         "orders away with large variances"},
+        {"n_y", "rows of G_y; none = no observations",
+         "number of observations y (order 0 components); giving n_y, G_y or G_y_kinematics "
+         "adds observations and the input y"},
+        {"G_y", "identity if n_y = n_x", "n_y x n_x matrix of g_y(mu_x) = G_y mu_x (eq. 2.10)"},
+        {"G_y_kinematics", "none",
+         "instead of G_y: wheels_to_body or body_to_wheels, the kinematic_map matrix with this "
+         "block's r, b, alpha (eq. 4.2 / 4.6)"},
+        {"pi_y", "1", "precisions of eps_y, same forms as pi_x (n = n_y)"},
+        {"sigma_y", "none (pi_y is used)", "variances of eps_y, same forms as pi_x (n = n_y)"},
+        {"n_v", "rows of G_v; none = no causal states",
+         "number of causal states mu_v; giving n_v, G_v or G_v_kinematics adds causal states, "
+         "the input below and the outputs mu_v and down"},
+        {"G_v", "identity if n_v = n_x",
+         "n_v x n_x matrix of g_v(mu_x) = G_v mu_x (eq. 5.2, 5.15)"},
+        {"G_v_kinematics", "none",
+         "instead of G_v: wheels_to_body or body_to_wheels, e.g. body_to_wheels gives eq. 5.15 "
+         "from r, b, alpha"},
+        {"pi_v", "1", "precisions of eps_v, same forms as pi_x (n = n_v)"},
+        {"sigma_v", "none (pi_v is used)", "variances of eps_v, same forms as pi_x (n = n_v)"},
+        {"kappa_v", "1", "learning rate of the causal states (eq. 5.4)"},
+        {"c", "1",
+         "weight of the message from below in the causal state update (eq. 6.1); 1 = the plain "
+         "gradient of F_h + F_{h-1}, the thesis chose 0.05"},
+        {"dy_dv", "none (omitted, as in the thesis)",
+         "optional n_y x n_v sign model of how mu_v moves y (eq. 5.18), applied on every order; "
+         "adds (dy_dv)^T Pi_y eps_y to dF/dmu_v"},
+        {"n_a", "columns of dy_da; none = no actions",
+         "number of actions a (needs observations); giving n_a or dy_da adds the output action"},
+        {"dy_da", "identity if n_a = n_y",
+         "n_y x n_a forward model (eq. 2.16; a sign model in the thesis, eq. 5.17), order 0 only"},
+        {"kappa_a", "1", "learning rate of the actions (eq. 2.14)"},
+        {"a_min", "-inf", "lower action bound: a number or a list of n_a (the state is clamped)"},
+        {"a_max", "inf", "upper action bound: a number or a list of n_a (the state is clamped)"},
+        {"r", "none; required by *_kinematics", "wheel radius for *_kinematics, m"},
+        {"b", "none; required by *_kinematics", "virtual width for *_kinematics, m"},
+        {"alpha", "1", "slip parameter for *_kinematics"},
+        {"mu_x0", "0", "initial mu_x: n_x numbers (order 0, higher orders 0) or n_x*(order+1)"},
+        {"mu_v0", "0", "initial mu_v: n_v numbers (order 0) or n_v*(order+1)"},
+        {"a0", "0", "initial action: a number or a list of n_a"},
+        {"rate", "none (continuous)",
+         "Hz; without it the state is continuous (integrated by the solver), with it the block "
+         "is discrete and updates its state by forward Euler at this rate (the thesis: 500)"},
+    };
+    std::map<std::string, ParamDoc> m;
+    for (const auto& d : list) m.emplace(d.name, d);
+    return m;
+  }();
+  return docs;
+}
+
+}  // namespace
+
+int parse_count(const Params& p, const std::string& name) {
+  const int n = p.integer(name);
+  p.require(n >= 1, name, "must be at least 1");
+  return n;
+}
+
+int parse_order(const Params& p) {
+  const int order = p.integer("order");
+  p.require(order >= 0 && order <= max_embedding_order, "order",
+            fmt::format("must be 0..{}", max_embedding_order));
+  return order;
+}
+
+double parse_tau(const Params& p) {
+  const double tau = p.number("tau", 1.0);
+  p.require(tau > 0 && std::isfinite(tau), "tau", "must be positive");
+  return tau;
+}
+
+// A number for all, or a list of n.
+Eigen::VectorXd per_component(const Params& p, const std::string& name, int n, double fallback) {
+  if (!p.has(name)) return Eigen::VectorXd::Constant(n, fallback);
+  const Eigen::VectorXd v = p.vector(name);
+  if (v.size() == 1) return Eigen::VectorXd::Constant(n, v[0]);
+  p.require(v.size() == n, name,
+            fmt::format("expected a number or a list of {}, got a list of {}", n, v.size()));
+  return v;
+}
+
+// Order 0 (n numbers, higher orders zero) or the whole generalized vector.
+Eigen::VectorXd generalized_initial(const Params& p, const std::string& name, int n, int order) {
+  const int len = n * (order + 1);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(len);
+  if (!p.has(name)) return x;
+  const Eigen::VectorXd v = p.vector(name);
+  p.require(
+      v.size() == n || v.size() == len, name,
+      fmt::format("expected a list of {} (order 0) or {} (all orders), got {}", n, len, v.size()));
+  x.head(v.size()) = v;
+  return x;
+}
+
+// The diagonal of a precision matrix from pi_* (precisions) or sigma_* (variances).
+Eigen::VectorXd parse_precision(const Params& p, const std::string& pi_name,
+                                const std::string& sigma_name, int n, int order) {
+  const int len = n * (order + 1);
+  const bool has_pi = p.has(pi_name), has_sigma = p.has(sigma_name);
+  if (!has_pi && !has_sigma) return Eigen::VectorXd::Ones(len);
+  p.require(
+      !(has_pi && has_sigma), sigma_name,
+      fmt::format("give either {} (precisions) or {} (variances), not both", pi_name, sigma_name));
+  const std::string& name = has_pi ? pi_name : sigma_name;
+  const Eigen::VectorXd v = p.vector(name);
+  Eigen::VectorXd d(len);
+  if (v.size() == 1) {
+    d.setConstant(v[0]);
+  } else if (v.size() == order + 1) {
+    for (int k = 0; k <= order; ++k) d.segment(k * n, n).setConstant(v[k]);  // eq. 2.19
+  } else if (v.size() == len) {
+    d = v;
+  } else {
+    p.fail(name, fmt::format("expected a number, a list of {} (one per order) or a list of {} "
+                             "(the full diagonal), got a list of {}",
+                             order + 1, len, v.size()));
+  }
+  if (has_pi) {
+    p.require((d.array() >= 0).all() && d.allFinite(), name,
+              "precisions must be finite and not negative");
+    return d;
+  }
+  p.require((d.array() > 0).all(), name, "variances must be positive");
+  return d.cwiseInverse();  // Pi = Sigma^-1, eq. 2.17
+}
+
+// Number of outputs of a mapping G_<x> (from n_<x>, G_<x> or G_<x>_kinematics), 0 if absent.
+int parse_mapping(const Params& p, const std::string& n_name, const std::string& G_name, int n_x,
+                  Eigen::MatrixXd& G) {
+  const std::string kin = G_name + "_kinematics";
+  const bool has_n = p.has(n_name), has_G = p.has(G_name), has_k = p.has(kin);
+  if (!has_n && !has_G && !has_k) return 0;
+  p.require(!(has_G && has_k), kin, fmt::format("give either {} or {}, not both", G_name, kin));
+  if (has_G) G = p.matrix(G_name);
+  if (has_k) G = kinematic_matrix_param(p, kin);
+  const int n = has_n ? p.integer(n_name) : static_cast<int>(G.rows());
+  p.require(n >= 1, n_name, "must be at least 1");
+  if (!has_G && !has_k) {
+    p.require(n == n_x, G_name,
+              fmt::format("is required when {} ({}) differs from n_x ({}); the default is the "
+                          "identity",
+                          n_name, n, n_x));
+    G = Eigen::MatrixXd::Identity(n, n_x);
+  }
+  p.require(
+      G.rows() == n && G.cols() == n_x, has_k ? kin : G_name,
+      fmt::format("must be {} x {} ({} x n_x), got {} x {}", n, n_x, n_name, G.rows(), G.cols()));
+  p.require(G.allFinite(), G_name, "must be finite");
+  return n;
+}
+
+int parse_forward_model(const Params& p, int n_y, Eigen::MatrixXd& dy_da) {
+  if (!p.has("n_a") && !p.has("dy_da")) return 0;
+  if (p.has("dy_da")) dy_da = p.matrix("dy_da");
+  const int n_a = p.has("n_a") ? p.integer("n_a") : static_cast<int>(dy_da.cols());
+  p.require(n_a >= 1, "n_a", "must be at least 1");
+  if (!p.has("dy_da")) {
+    p.require(n_a == n_y, "dy_da",
+              fmt::format("is required when n_a ({}) differs from n_y ({}); the default is the "
+                          "identity",
+                          n_a, n_y));
+    dy_da = Eigen::MatrixXd::Identity(n_y, n_a);
+  }
+  p.require(dy_da.rows() == n_y && dy_da.cols() == n_a, "dy_da",
+            fmt::format("must be {} x {} (n_y x n_a), got {} x {}", n_y, n_a, dy_da.rows(),
+                        dy_da.cols()));
+  p.require(dy_da.allFinite(), "dy_da", "must be finite");
+  return n_a;
+}
+
+namespace {
+
+void unused_without(const Params& p, bool present, const std::vector<std::string>& names,
+                    const std::string& what) {
+  if (present) return;
+  for (const auto& name : names) p.require(!p.has(name), name, "has no effect without " + what);
+}
+
+}  // namespace
+
+std::vector<ParamDoc> model_param_docs(const std::vector<std::string>& names) {
+  std::vector<ParamDoc> out;
+  for (const auto& n : names) out.push_back(catalogue().at(n));
+  return out;
+}
+
+LayerModel parse_layer_model(const Params& p) {
+  LayerModel m;
+  m.n_x = parse_count(p, "n_x");
+  m.order = parse_order(p);
+  m.tau = parse_tau(p);
+  m.kappa_x = p.number("kappa_x", 1.0);
+  p.require(m.kappa_x >= 0, "kappa_x", "must not be negative");
+  m.pi_x = parse_precision(p, "pi_x", "sigma_x", m.n_x, m.order);
+  m.mu_x0 = generalized_initial(p, "mu_x0", m.n_x, m.order);
+
+  const bool kinematic = p.has("G_y_kinematics") || p.has("G_v_kinematics");
+  unused_without(p, kinematic, {"r", "b", "alpha"}, "G_y_kinematics or G_v_kinematics");
+
+  // Observations (eq. 2.2).
+  m.n_y = parse_mapping(p, "n_y", "G_y", m.n_x, m.G_y);
+  unused_without(p, m.n_y > 0, {"pi_y", "sigma_y", "n_a", "dy_da", "dy_dv"},
+                 "observations (n_y, G_y or G_y_kinematics)");
+  if (m.n_y > 0) m.pi_y = parse_precision(p, "pi_y", "sigma_y", m.n_y, m.order);
+
+  // Causal states (eq. 5.2-5.4).
+  m.n_v = parse_mapping(p, "n_v", "G_v", m.n_x, m.G_v);
+  unused_without(p, m.n_v > 0, {"pi_v", "sigma_v", "kappa_v", "c", "mu_v0", "dy_dv"},
+                 "causal states (n_v, G_v or G_v_kinematics)");
+  if (m.n_v > 0) {
+    m.pi_v = parse_precision(p, "pi_v", "sigma_v", m.n_v, m.order);
+    m.kappa_v = p.number("kappa_v", 1.0);
+    p.require(m.kappa_v >= 0, "kappa_v", "must not be negative");
+    m.c = p.number("c", 1.0);
+    p.require(std::isfinite(m.c), "c", "must be finite");
+    m.mu_v0 = generalized_initial(p, "mu_v0", m.n_v, m.order);
+    if (p.has("dy_dv")) {
+      m.dy_dv = p.matrix("dy_dv");
+      p.require(m.dy_dv.rows() == m.n_y && m.dy_dv.cols() == m.n_v, "dy_dv",
+                fmt::format("must be {} x {} (n_y x n_v), got {} x {}", m.n_y, m.n_v,
+                            m.dy_dv.rows(), m.dy_dv.cols()));
+    }
+  }
+
+  // Actions (eq. 2.14-2.16).
+  m.n_a = parse_forward_model(p, m.n_y, m.dy_da);
+  unused_without(p, m.n_a > 0, {"kappa_a", "a_min", "a_max", "a0"}, "actions (n_a or dy_da)");
+  if (m.n_a > 0) {
+    m.kappa_a = p.number("kappa_a", 1.0);
+    p.require(m.kappa_a >= 0, "kappa_a", "must not be negative");
+    const double inf = std::numeric_limits<double>::infinity();
+    m.a_min = per_component(p, "a_min", m.n_a, -inf);
+    m.a_max = per_component(p, "a_max", m.n_a, inf);
+    p.require((m.a_min.array() <= m.a_max.array()).all(), "a_max", "must not be below a_min");
+    m.a0 = per_component(p, "a0", m.n_a, 0.0).cwiseMax(m.a_min).cwiseMin(m.a_max);
+  }
+
+  if (p.has("rate")) {
+    m.rate = p.number("rate");
+    p.require(m.rate > 0 && std::isfinite(m.rate), "rate", "must be positive");
+  }
+  return m;
+}
+
+LayerWork::LayerWork(const LayerModel& m)
+    : eps_x(m.len(m.n_x)),
+      xi_x(m.len(m.n_x)),
+      eps_y(m.len(m.n_y)),
+      xi_y(m.len(m.n_y)),
+      eps_v(m.len(m.n_v)),
+      xi_v(m.len(m.n_v)),
+      dF_dmu_x(m.len(m.n_x)),
+      dF_dmu_v(m.len(m.n_v)),
+      dF_da(m.n_a),
+      up(m.n_x) {}
+
+void layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_v,
+                  const gc::CRef& eta, const gc::CRef& y, LayerWork& w) {
+  gc::eps_x(mu_x, eta, m.tau, w.eps_x);  // eq. 4.9
+  gc::weight(m.pi_x, w.eps_x, w.xi_x);
+  if (m.n_y > 0) {
+    gc::eps_y(y, mu_x, m.G_y, w.eps_y);  // eq. 4.8
+    gc::weight(m.pi_y, w.eps_y, w.xi_y);
+  }
+  if (m.n_v > 0) {
+    gc::eps_v(mu_v, mu_x, m.G_v, w.eps_v);  // eq. 5.2
+    gc::weight(m.pi_v, w.eps_v, w.xi_v);
+  }
+}
+
+double layer_free_energy(const LayerModel& m, const LayerWork& w) {
+  double F = gc::quadratic(m.pi_x, w.eps_x);  // eq. 5.1
+  if (m.n_y > 0) F += gc::quadratic(m.pi_y, w.eps_y);
+  if (m.n_v > 0) F += gc::quadratic(m.pi_v, w.eps_v);
+  return F;
+}
+
+void layer_dF_dmu_x(const LayerModel& m, const LayerWork& w, gc::Ref out) {
+  gc::deps_x_dmu_x_transpose(w.xi_x, m.n_x, m.tau, out);           // eq. 4.14
+  if (m.n_y > 0) gc::sub_per_order_transpose(m.G_y, w.xi_y, out);  // d eps_y/d mu_x = -G_y
+  if (m.n_v > 0) gc::sub_per_order_transpose(m.G_v, w.xi_v, out);  // d eps_v/d mu_x = -G_v, eq. 5.5
+}
+
+void layer_dF_dmu_v(const LayerModel& m, const LayerWork& w, const gc::CRef& below, gc::Ref out) {
+  out = w.xi_v;  // d eps_v/d mu_v = I, eq. 5.2
+  if (m.has_dy_dv()) gc::add_per_order_transpose(m.dy_dv, w.xi_y, out);  // eq. 5.18
+  out.head(m.n_v) += m.c * below;  // c dF_{h-1}/d eta_{h-1}, eq. 6.1
+}
+
+void layer_dF_da(const LayerModel& m, const LayerWork& w, gc::Ref out) {
+  gc::dF_da(m.dy_da, w.xi_y, out);  // eq. 2.14, 4.15
+}
+
+void layer_up(const LayerModel& m, const LayerWork& w, gc::Ref out) {
+  gc::dF_deta(w.xi_x, m.n_x, m.tau, out);  // eq. 5.4
+}
+
+void layer_flow(const LayerModel& m, const LayerWork& w, const gc::CRef& mu_x, const gc::CRef& mu_v,
+                const gc::CRef& a, gc::Ref dmu_x, gc::Ref dmu_v, gc::Ref da) {
+  gc::shift(mu_x, m.n_x, dmu_x);
+  dmu_x -= m.kappa_x * w.dF_dmu_x;  // eq. 2.13, 5.5
+  if (m.n_v > 0) {
+    gc::shift(mu_v, m.n_v, dmu_v);
+    dmu_v -= m.kappa_v * w.dF_dmu_v;  // eq. 5.4, 6.1
+  }
+  for (int i = 0; i < m.n_a; ++i) {
+    const double rate = -m.kappa_a * w.dF_da[i];  // eq. 2.14
+    const bool held = (a[i] >= m.a_max[i] && rate > 0) || (a[i] <= m.a_min[i] && rate < 0);
+    da[i] = held ? 0.0 : rate;  // no windup on a bound
+  }
+}
+
+void layer_rhs(const LayerModel& m, const gc::CRef& x, const gc::CRef& eta, const gc::CRef& y,
+               const gc::CRef& below, LayerWork& w, gc::Ref dx) {
+  const int lx = m.len(m.n_x), lv = m.len(m.n_v);
+  const auto mu_x = x.segment(0, lx);
+  const auto mu_v = x.segment(lx, lv);
+  const auto a = x.segment(lx + lv, m.n_a);
+  layer_errors(m, mu_x, mu_v, eta, y, w);
+  layer_dF_dmu_x(m, w, w.dF_dmu_x);
+  if (m.n_v > 0) layer_dF_dmu_v(m, w, below, w.dF_dmu_v);
+  if (m.n_a > 0) layer_dF_da(m, w, w.dF_da);
+  layer_flow(m, w, mu_x, mu_v, a, dx.segment(0, lx), dx.segment(lx, lv),
+             dx.segment(lx + lv, m.n_a));
+}
+
+}  // namespace aidrive

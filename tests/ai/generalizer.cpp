@@ -1,0 +1,153 @@
+// The generalizer: backward differences (eq. 4.22, 4.23) on sampled signals.
+#include "blocks/ai/generalizer.hpp"
+
+#include <fmt/format.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "engine/errors.hpp"
+#include "tests/ai/fixture.hpp"
+
+using namespace aidrive;
+using namespace aidrive::test;
+
+namespace {
+
+Driver generalizer(int order, double rate, const std::string& method, int n) {
+  return Driver(
+      std::make_unique<Generalizer>(make_params(
+          "generalizer", {{"order", num(order)}, {"rate", num(rate)}, {"method", str(method)}})),
+      {n});
+}
+
+// p(t) = sum_k c_k t^k and its i-th derivative.
+double poly(const Eigen::VectorXd& c, double t, int derivative) {
+  double s = 0;
+  for (int k = derivative; k < c.size(); ++k) {
+    double f = 1;
+    for (int j = 0; j < derivative; ++j) f *= k - j;
+    s += c[k] * f * std::pow(t, k - derivative);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the window coefficients for order 5 are the table of eq. 4.22", "[ai][generalizer]") {
+  const double h = 0.05;
+  // Eq. 4.22 as printed in the thesis (ch. 4.4.2), columns y_{k-5} ... y_k, row i over h^i.
+  const double table[6][6] = {{0, 0, 0, 0, 0, 1},   {0, 0, 0, 0, -1, 1},  {0, 0, 0, 1, -2, 1},
+                              {0, 0, -1, 3, -3, 1}, {0, 1, -4, 6, -4, 1}, {-1, 5, -10, 10, -5, 1}};
+  const Eigen::MatrixXd E = window_matrix(5, h);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      CHECK(E(i, j) == Approx(table[i][j] / std::pow(h, i)).epsilon(1e-14));
+}
+
+TEST_CASE("the recursive matrix is eq. 4.23", "[ai][generalizer]") {
+  const double h = 0.1;
+  // Row i: [1/h^i, -1/h^i, -1/h^(i-1), ..., -1/h, 0, ...] on [y_k, y^(0)_{k-1}, y^(1)_{k-1}, ...].
+  const Eigen::MatrixXd Q = recursive_matrix(5, h);
+  for (int i = 0; i <= 5; ++i)
+    for (int j = 0; j <= 5; ++j) {
+      double expected = 0;
+      if (i == 0)
+        expected = j == 0 ? 1 : 0;
+      else if (j == 0)
+        expected = 1 / std::pow(h, i);
+      else if (j <= i)
+        expected = -1 / std::pow(h, i - j + 1);
+      CHECK(Q(i, j) == Approx(expected).epsilon(1e-14).margin(1e-300));
+    }
+}
+
+TEST_CASE(
+    "order i of the generalizer is the exact derivative of polynomials of degree <= i "
+    "after start-up",
+    "[ai][generalizer]") {
+  const double rate = 10.0, h = 1.0 / rate;
+  std::mt19937 rng(11);
+  for (const std::string method : {"recursive", "window"}) {
+    for (int order = 0; order <= 6; ++order) {
+      for (int degree = 0; degree <= order; ++degree) {
+        // Two components: two polynomials of this degree, coefficients of order 1.
+        const Eigen::VectorXd c0 = random_vector(rng, degree + 1),
+                              c1 = random_vector(rng, degree + 1);
+        Driver g = generalizer(order, rate, method, 2);
+        const int samples = order + 8;
+        for (int k = 0; k < samples; ++k) {
+          const double t = 0.3 + k * h;
+          g.in("in") << poly(c0, t, 0), poly(c1, t, 0);
+          g.output(t);
+          if (k >= order) {  // start-up: the first `order` samples see the constant prehistory
+            INFO(fmt::format("{} order {} degree {} sample {}", method, order, degree, k));
+            const Eigen::VectorXd& out = g.out("out");
+            const double scale = std::pow(rate, order);  // rounding grows like 1/h^order
+            CHECK(out[2 * order] == Approx(poly(c0, t, order)).margin(1e-12 * scale));
+            CHECK(out[2 * order + 1] == Approx(poly(c1, t, order)).margin(1e-12 * scale));
+            CHECK(out[0] == poly(c0, t, 0));  // order 0 is the sample itself
+          }
+          g.update(t);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE(
+    "recursive (eq. 4.23) and window (eq. 4.22) forms give the same output from the first "
+    "sample on",
+    "[ai][generalizer]") {
+  // The thesis derives eq. 4.23 as a rewrite of eq. 4.22; with the same start (the first
+  // sample taken as the whole past) they agree on any signal, here a noisy sine.
+  std::mt19937 rng(12);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (int order = 0; order <= 6; ++order) {
+    Driver rec = generalizer(order, 20.0, "recursive", 3);
+    Driver win = generalizer(order, 20.0, "window", 3);
+    for (int k = 0; k < 40; ++k) {
+      const double t = k / 20.0;
+      for (int j = 0; j < 3; ++j) rec.in("in")[j] = std::sin(2 * t + j) + noise(rng);
+      win.in("in") = rec.in("in");
+      rec.output(t);
+      win.output(t);
+      const Eigen::VectorXd diff = rec.out("out") - win.out("out");
+      const double scale = std::pow(20.0, order) * 1e-12;
+      INFO(fmt::format("order {} sample {}", order, k));
+      CHECK(diff.cwiseAbs().maxCoeff() <= scale);
+      rec.update(t);
+      win.update(t);
+    }
+  }
+}
+
+TEST_CASE("the generalizer starts with zero higher orders and sizes its output from its input",
+          "[ai][generalizer]") {
+  Driver g = generalizer(3, 50.0, "recursive", 2);
+  CHECK(g.out("out").size() == 8);
+  CHECK(g.block().sample_time().is_discrete());
+  CHECK(g.block().sample_time().rate == 50.0);
+  g.in("in") << 4.0, -2.0;
+  g.output(0.0);
+  Eigen::VectorXd expected = Eigen::VectorXd::Zero(8);
+  expected.head(2) << 4.0, -2.0;
+  CHECK(g.out("out") == expected);
+  g.update(0.0);
+  g.in("in") << 5.0, -2.0;  // a step of 1 in one sample: 1/h, 1/h^2, 1/h^3
+  g.output(0.02);
+  CHECK(g.out("out")[2] == Approx(50.0));
+  CHECK(g.out("out")[4] == Approx(2500.0));
+  CHECK(g.out("out")[6] == Approx(125000.0));
+  CHECK(g.out("out")[3] == 0.0);
+}
+
+TEST_CASE("the generalizer rejects a bad order, rate or method", "[ai][generalizer]") {
+  auto make = [](double order, double rate, const std::string& method) {
+    return Generalizer(make_params(
+        "generalizer", {{"order", num(order)}, {"rate", num(rate)}, {"method", str(method)}}));
+  };
+  CHECK_THROWS_WITH(make(7, 10, "window"), Catch::Contains("order") && Catch::Contains("0..6"));
+  CHECK_THROWS_WITH(make(2, 0, "window"), Catch::Contains("rate"));
+  CHECK_THROWS_WITH(make(2, 10, "central"), Catch::Contains("recursive or window"));
+}
