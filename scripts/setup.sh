@@ -9,5 +9,5 @@ jobs=${AIDRIVE_JOBS:-$(nproc)}
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$jobs"
 main_job=diagrams/hierarchical.yaml
-[ -f "$main_job" ] || main_job=examples/two_layer.yaml
+[ -f "$main_job" ] || main_job=examples/damped_oscillator.yaml  # until the Jackal controllers land
 ./build/engine/cli/aidrive run "$main_job"
