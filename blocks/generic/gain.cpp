@@ -11,8 +11,8 @@ BlockDoc Gain::doc() {
           "Multiplies its input by k: a number (any size), a list (element-wise) or a matrix "
           "(a list of rows: out = K in).",
           {{"k", "", "a number, a list of per-element gains, or a matrix given as a list of rows"}},
-          {{"in", "n (from the wire; cols of K for a matrix, size of k for a list)", "input"}},
-          {{"out", "n (rows of K for a matrix)", "k in"}}};
+          {{"in", "n", "input; n = cols of K, the size of a list k, or from the wire"}},
+          {{"out", "m", "k in; m = rows of K, else n"}}};
 }
 
 Gain::Gain(const Params& p) : params_(p) {
@@ -31,24 +31,17 @@ Gain::Gain(const Params& p) : params_(p) {
   } else {
     p.fail("k", "expected a number, a list or a matrix (a list of rows), got " + k.kind());
   }
-  add_input("in", -1, "input");
-  add_output("out", -1, "k in");
+  // Sizes fixed by k are declared, so that the engine checks them on the wire.
+  const int in_size = kind_ == Kind::matrix        ? static_cast<int>(K_.cols())
+                      : kind_ == Kind::elementwise ? static_cast<int>(k_diag_.size())
+                                                   : -1;
+  const int out_size = kind_ == Kind::matrix ? static_cast<int>(K_.rows()) : in_size;
+  add_input("in", in_size, "input");
+  add_output("out", out_size, "k in");
 }
 
 void Gain::infer_sizes(std::vector<int>& in, std::vector<int>& out) const {
-  switch (kind_) {
-    case Kind::scalar:
-      same_size(in[0], out[0]);
-      break;
-    case Kind::elementwise:
-      if (in[0] < 0) in[0] = static_cast<int>(k_diag_.size());
-      if (out[0] < 0) out[0] = static_cast<int>(k_diag_.size());
-      break;
-    case Kind::matrix:
-      if (in[0] < 0) in[0] = static_cast<int>(K_.cols());
-      if (out[0] < 0) out[0] = static_cast<int>(K_.rows());
-      break;
-  }
+  if (kind_ == Kind::scalar) same_size(in[0], out[0]);
 }
 
 void Gain::configure(const std::vector<int>& in, const std::vector<int>& out) {

@@ -17,7 +17,7 @@ BlockDoc Integrator::doc() {
           {{"initial", fmt::format("{}", default_initial),
             "initial state (a number broadcasts to the wired size, or a list)"},
            {"rate", "none (continuous)", "sample rate in Hz: makes the integrator discrete"}},
-          {{"in", "n (size of initial, or from the wire)", "the integrand"}},
+          {{"in", "n", "the integrand; n = size of initial, or from the wire"}},
           {{"out", "n", "the state x"}}};
 }
 

@@ -13,7 +13,7 @@ BlockDoc Saturation::doc() {
   return {"saturation",
           "Clamps each element of its input to [lower, upper].",
           {{"lower", "", "lower bound" + each}, {"upper", "", "upper bound, >= lower" + each}},
-          {{"in", "n (size of the bounds, or from the wire when both are numbers)", "input"}},
+          {{"in", "n", "input; n = size of the bounds, or from the wire when both are numbers"}},
           {{"out", "n", "min(max(in, lower), upper)"}}};
 }
 

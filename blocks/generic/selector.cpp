@@ -10,7 +10,7 @@ BlockDoc Selector::doc() {
   return {"selector",
           "Picks elements of its input: out[j] = in[indices[j]] (0-based).",
           {{"indices", "", "list of 0-based input indices (repeats allowed)"}},
-          {{"in", "n (from the wire; every index < n)", "input"}},
+          {{"in", "n", "input (size from the wire; every index < n)"}},
           {{"out", "size of indices", "the selected elements"}}};
 }
 

@@ -25,7 +25,7 @@ BlockDoc Sine::doc() {
            {"phase", fmt::format("{}", default_phase), "phase in rad" + each},
            {"bias", fmt::format("{}", default_bias), "offset added to the sine" + each}},
           {},
-          {{"out", "largest size among the parameters", "the sine"}}};
+          {{"out", "n", "the sine; n = the largest parameter size"}}};
 }
 
 Sine::Sine(const Params& p) {

@@ -24,7 +24,7 @@ BlockDoc Step::doc() {
        {"after", fmt::format("{}", default_after),
         "output for t >= time (a number or a list; a number broadcasts to the size of before)"}},
       {},
-      {{"out", "size of before/after", "the step"}}};
+      {{"out", "n", "the step; n = size of before/after"}}};
 }
 
 Step::Step(const Params& p) : time_(p.number("time", default_time)) {

@@ -15,7 +15,7 @@ BlockDoc Sum::doc() {
           "Adds or subtracts its inputs element-wise: out = s1 in1 + s2 in2 + ...",
           {{"signs", fmt::format("\"{}\"", default_signs),
             "one '+' or '-' per input, e.g. \"+-\" for in1 - in2"}},
-          {{"in1, in2, ...", "n (all equal, from any wire)", "one input per sign"}},
+          {{"in1, in2, ...", "n", "one input per sign, all of size n (from any wire)"}},
           {{"out", "n", "the signed sum"}}};
 }
 
@@ -33,9 +33,10 @@ Sum::Sum(const Params& p) : params_(p) {
 }
 
 void Sum::infer_sizes(std::vector<int>& in, std::vector<int>& out) const {
+  // The first known input sets the size (configure() reports any other that differs).
   int n = out[0];
-  for (int s : in)
-    if (s >= 0) n = s;
+  for (auto it = in.rbegin(); it != in.rend(); ++it)
+    if (*it >= 0) n = *it;
   if (n < 0) return;
   for (int& s : in)
     if (s < 0) s = n;

@@ -17,7 +17,7 @@ BlockDoc UnitDelay::doc() {
           {{"rate", "", "sample rate in Hz"},
            {"initial", fmt::format("{}", default_initial),
             "output at the first hit (a number broadcasts to the wired size, or a list)"}},
-          {{"in", "n (size of initial, or from the wire)", "input"}},
+          {{"in", "n", "input; n = size of initial, or from the wire"}},
           {{"out", "n", "input at the previous hit"}}};
 }
 

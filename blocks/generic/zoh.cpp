@@ -8,7 +8,7 @@ BlockDoc Zoh::doc() {
   return {"zoh",
           "Zero-order hold: outputs its input at each sample hit and holds it until the next.",
           {{"rate", "", "sample rate in Hz"}},
-          {{"in", "n (from the wire)", "input"}},
+          {{"in", "n", "input (size from the wire)"}},
           {{"out", "n", "input at the last hit"}}};
 }
 

@@ -1,6 +1,5 @@
 // The generic library as a whole: registration, documentation, and the rule
 // that output(), derivatives() and update() never allocate.
-#include <map>
 #include <set>
 
 #include "blocks/generic/register.hpp"
@@ -21,40 +20,44 @@ const Registry& generic() {
   return r;
 }
 
-// For each type: parameters that build a typical instance, and the sizes of the
-// signals wired to its inputs.
+// Typical instances of every type: parameters, and the sizes of the signals
+// wired to the inputs.
 struct Example {
+  std::string type;
   std::vector<std::pair<std::string, Value>> params;
   std::vector<int> wired;
 };
 
-std::map<std::string, Example> examples() {
+std::vector<Example> examples() {
   return {
-      {"constant", {{{"value", vec({1, 2})}}, {}}},
-      {"clock", {{}, {}}},
-      {"step", {{{"after", vec({1, 2, 3})}}, {}}},
-      {"sine", {{{"amplitude", vec({1, 2})}}, {}}},
-      {"gain", {{{"k", mat({{1, 2, 3}, {4, 5, 6}})}}, {}}},
-      {"sum", {{{"signs", Value::string("+-+")}}, {3, 3, 3}}},
-      {"saturation", {{{"lower", num(-1)}, {"upper", num(1)}}, {4}}},
-      {"selector", {{{"indices", vec({1, 0})}}, {2}}},
-      {"mux", {{{"sizes", vec({2, 3})}}, {}}},
-      {"integrator", {{{"initial", vec({1, 2})}}, {}}},
-      {"zoh", {{{"rate", num(10)}}, {3}}},
-      {"unit_delay", {{{"rate", num(10)}}, {3}}},
+      {"constant", {{"value", vec({1, 2})}}, {}},
+      {"clock", {}, {}},
+      {"step", {{"after", vec({1, 2, 3})}}, {}},
+      {"sine", {{"amplitude", vec({1, 2})}}, {}},
+      {"gain", {{"k", mat({{1, 2, 3}, {4, 5, 6}})}}, {}},
+      {"gain", {{"k", vec({1, 2})}}, {}},
+      {"gain", {{"k", num(3)}}, {4}},
+      {"sum", {{"signs", Value::string("+-+")}}, {3, 3, 3}},
+      {"saturation", {{"lower", num(-1)}, {"upper", num(1)}}, {4}},
+      {"selector", {{"indices", vec({1, 0})}}, {2}},
+      {"mux", {{"sizes", vec({2, 3})}}, {}},
+      {"integrator", {{"initial", vec({1, 2})}}, {}},
+      {"integrator", {{"rate", num(100)}}, {3}},
+      {"zoh", {{"rate", num(10)}}, {3}},
+      {"unit_delay", {{"rate", num(10)}}, {3}},
       {"state_space",
-       {{{"A", mat({{0, 1}, {-2, -3}})},
-         {"B", mat({{0}, {1}})},
-         {"C", mat({{1, 0}})},
-         {"D", mat({{0.5}})}},
-        {}}},
+       {{"A", mat({{0, 1}, {-2, -3}})},
+        {"B", mat({{0}, {1}})},
+        {"C", mat({{1, 0}})},
+        {"D", mat({{0.5}})}},
+       {}},
   };
 }
 
-std::unique_ptr<Block> make(const std::string& type, const Example& e) {
-  Params p("b", type);
+std::unique_ptr<Block> make(const Example& e) {
+  Params p("b", e.type);
   for (const auto& [name, value] : e.params) p.set(name, value);
-  Built built = generic().find(type)->make(p);
+  Built built = generic().find(e.type)->make(p);
   return std::move(std::get<std::unique_ptr<Block>>(built));
 }
 
@@ -92,10 +95,14 @@ TEST_CASE("the generic library registers every block type, documented") {
 
 TEST_CASE(
     "every port of every generic block is in its BlockDoc, and so is every parameter it takes") {
-  for (const auto& [type, example] : examples()) {
-    INFO(type);
-    const BlockDoc& doc = generic().find(type)->doc;
-    const auto block = make(type, example);
+  std::set<std::string> covered;
+  for (const Example& example : examples()) covered.insert(example.type);
+  const auto types = generic().types();
+  CHECK(covered == std::set<std::string>(types.begin(), types.end()));  // an example per type
+  for (const Example& example : examples()) {
+    INFO(example.type);
+    const BlockDoc& doc = generic().find(example.type)->doc;
+    const auto block = make(example);
     for (const Port& p : block->inputs()) {
       INFO(p.name);
       CHECK(documented(doc.inputs, p.name));
@@ -129,9 +136,9 @@ TEST_CASE("output, derivatives and update of every generic block allocate nothin
     WARN("allocation counting is unavailable in this build (sanitizers)");
     return;
   }
-  for (const auto& [type, example] : examples()) {
-    INFO(type);
-    Harness h(make(type, example), example.wired);
+  for (const Example& example : examples()) {
+    INFO(example.type);
+    Harness h(make(example), example.wired);
     for (Vector& u : h.u) u.setLinSpaced(-1.0, 2.0);
     AllocationCounter counter;
     for (double t : {0.0, 0.5, 2.0}) {
