@@ -4,6 +4,7 @@
 // calls output(), derivatives() and update() the way the engine does.
 #pragma once
 
+#include <catch2/catch.hpp>
 #include <initializer_list>
 #include <memory>
 #include <string>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "engine/block.hpp"
+#include "engine/errors.hpp"
 #include "engine/params.hpp"
 
 namespace aidrive::test {
@@ -25,7 +27,15 @@ Vector v(std::initializer_list<double> x);
 
 /// The message of the InputError thrown by `f` ("" and a failed check if none).
 template <class F>
-std::string input_error(F&& f);
+std::string input_error(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  FAIL_CHECK("no InputError was thrown");
+  return {};
+}
 
 class Harness {
  public:
@@ -64,18 +74,3 @@ class Harness {
 };
 
 }  // namespace aidrive::test
-
-#include <catch2/catch.hpp>
-
-#include "engine/errors.hpp"
-
-template <class F>
-std::string aidrive::test::input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  FAIL_CHECK("no InputError was thrown");
-  return {};
-}

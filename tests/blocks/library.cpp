@@ -94,7 +94,7 @@ TEST_CASE("the generic library registers every block type, documented") {
 }
 
 TEST_CASE(
-    "every port of every generic block is in its BlockDoc, and so is every parameter it takes") {
+    "every port of every generic block is in its BlockDoc, as is every parameter of the examples") {
   std::set<std::string> covered;
   for (const Example& example : examples()) covered.insert(example.type);
   const auto types = generic().types();
