@@ -246,7 +246,11 @@ std::unique_ptr<Diagram> DiagramBuilder::build() {
     try {
       pb.block->configure(in[b], out[b]);
     } catch (const InputError& e) {
-      throw InputError(fmt::format("block '{}' ({}): {}", pb.name, pb.type, e.what()), pb.where);
+      // Keep a message that already names the block and its place; add what is missing.
+      std::string what = e.message();
+      if (what.find("'" + pb.name + "'") == std::string::npos)
+        what = fmt::format("block '{}' ({}): {}", pb.name, pb.type, what);
+      throw InputError(what, e.where().empty() ? pb.where : e.where());
     }
     BlockSlot slot;
     slot.name = pb.name;

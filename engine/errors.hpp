@@ -12,11 +12,14 @@ namespace aidrive {
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& what, std::string where = {})
-      : std::runtime_error(where.empty() ? what : where + ": " + what), where_(std::move(where)) {}
+      : std::runtime_error(where.empty() ? what : where + ": " + what),
+        message_(what),
+        where_(std::move(where)) {}
   const std::string& where() const { return where_; }
+  const std::string& message() const { return message_; }  ///< what() without the place
 
  private:
-  std::string where_;
+  std::string message_, where_;
 };
 
 /// A problem found while simulating: divergence, a solver failure, a dead link.
