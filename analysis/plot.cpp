@@ -1,4 +1,4 @@
-#include "engine/cli/plot.hpp"
+#include "analysis/plot.hpp"
 
 #include <fmt/format.h>
 

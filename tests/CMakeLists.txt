@@ -2,7 +2,7 @@ include(Catch)
 # Shared Catch2 main and test helpers.
 add_library(aidrive_test_main STATIC support/catch_main.cpp support/sim_helpers.cpp)
 target_compile_options(aidrive_test_main PRIVATE ${AIDRIVE_WARNINGS})
-target_link_libraries(aidrive_test_main PUBLIC Catch2::Catch2 aidrive_engine aidrive_generic
+target_link_libraries(aidrive_test_main PUBLIC Catch2::Catch2 aidrive_engine aidrive_analysis aidrive_generic
                       aidrive_ai aidrive_plant)
 target_compile_definitions(aidrive_test_main PUBLIC
   AIDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AIDRIVE_CLI="$<TARGET_FILE:aidrive>")
@@ -25,6 +25,7 @@ aidrive_test_area(blocks)
 aidrive_test_area(ai)
 aidrive_test_area(plant)
 aidrive_test_area(cli)
+aidrive_test_area(analysis)
 aidrive_test_area(thesis)
 if(TARGET aidrive_ros)
   aidrive_test_area(ros aidrive_ros)

@@ -8,10 +8,12 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
+#include "analysis/plot.hpp"
+#include "analysis/study.hpp"
 #include "blocks/ai/register.hpp"
 #include "blocks/generic/register.hpp"
-#include "engine/cli/plot.hpp"
 #include "engine/csv_log.hpp"
 #include "engine/errors.hpp"
 #include "engine/loader.hpp"
@@ -178,6 +180,29 @@ int cmd_plot(const std::string& log, const std::string& signals, std::string out
   return 0;
 }
 
+int cmd_study(const std::string& file, const std::vector<std::string>& sets, int jobs,
+              const std::string& only, bool no_figures) {
+  Registry registry = make_registry();
+  Study study = load_study(file);
+  StudyOptions opt;
+  opt.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.figures = !no_figures;
+  opt.only = only;
+  opt.overrides = parse_overrides(sets);
+  opt.progress = [](const std::string& line) { std::cout << line << std::endl; };
+  auto t0 = std::chrono::steady_clock::now();
+  auto outcomes = run_study(study, registry, opt);
+  int stopped = 0;
+  for (const auto& o : outcomes) stopped += !o.ok;
+  std::cout << fmt::format(
+      "study '{}': {} runs ({} stopped early) in {:.1f} s\nreport: {}\ntable: {}\n", study.name,
+      outcomes.size(), stopped,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), study.report,
+      study.csv);
+  if (!no_figures) std::cout << "figures: " << study.figures_dir << "/\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -225,6 +250,19 @@ int main(int argc, char** argv) {
   plot->add_option("--out", out_dir, "PNG file (default: figure.png beside the log)");
   plot->add_option("--title", title, "figure title");
 
+  int jobs = 0;
+  std::string only_run;
+  bool no_figures = false;
+  auto* study = app.add_subcommand("study",
+                                   "Run a study file (many diagram runs with overrides); "
+                                   "write figures, a Markdown report and a CSV table of "
+                                   "metrics");
+  study->add_option("file", file, "study file (YAML)")->required();
+  study->add_option("--set", sets, "override applied to every run, as for run")->take_all();
+  study->add_option("-j,--jobs", jobs, "runs in parallel (default: number of cores)");
+  study->add_option("--only", only_run, "only runs whose name contains this text");
+  study->add_flag("--no-figures", no_figures, "skip the figures");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -241,6 +279,7 @@ int main(int argc, char** argv) {
     if (*check) return cmd_check(file, sets);
     if (*blocks) return cmd_blocks(only);
     if (*plot) return cmd_plot(log, signals, out_dir, title);
+    if (*study) return cmd_study(file, sets, jobs, only_run, no_figures);
   } catch (const InputError& e) {
     std::cerr << "aidrive: error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,349 @@
+#include "analysis/study.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "analysis/metrics.hpp"
+#include "analysis/plot.hpp"
+#include "engine/errors.hpp"
+
+namespace aidrive {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string at(const YAML::Node& n, const std::string& file) {
+  const YAML::Mark m = n.Mark();
+  return m.is_null() ? file : fmt::format("{}:{}:{}", file, m.line + 1, m.column + 1);
+}
+
+std::string text(const YAML::Node& n, const std::string& file, const std::string& what) {
+  if (!n || !n.IsScalar()) throw InputError(what + " must be a string", at(n, file));
+  return n.Scalar();
+}
+
+double number(const YAML::Node& n, const std::string& file, const std::string& what) {
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError(what + " must be a number", at(n, file));
+  }
+}
+
+std::vector<Override> overrides(const YAML::Node& n, const std::string& file) {
+  std::vector<Override> out;
+  if (!n) return out;
+  if (!n.IsSequence()) throw InputError("'set' must be a list of key=value strings", at(n, file));
+  for (const auto& s : n) {
+    std::string v = s.IsScalar() ? s.Scalar() : YAML::Dump(s);
+    try {
+      out.push_back(parse_override(v));
+    } catch (const InputError& e) {
+      throw InputError(e.message(), at(s, file));
+    }
+  }
+  return out;
+}
+
+const std::set<std::string>& metric_kinds() {
+  static const std::set<std::string> k = {"rise_time",  "settling_time", "overshoot", "mean",
+                                          "mean_error", "rms",           "peak",      "stable"};
+  return k;
+}
+
+}  // namespace
+
+Study load_study(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(fmt::format("study file '{}' does not exist", path));
+  } catch (const YAML::ParserException& e) {
+    throw InputError("YAML syntax error: " + e.msg,
+                     fmt::format("{}:{}:{}", path, e.mark.line + 1, e.mark.column + 1));
+  }
+  if (!root.IsMap()) throw InputError("a study file must be a mapping", path);
+  Study s;
+  s.path = path;
+  s.name = root["study"] ? text(root["study"], path, "study") : fs::path(path).stem().string();
+  s.title = root["title"] ? text(root["title"], path, "title") : s.name;
+  s.figures_dir =
+      root["figures"] ? text(root["figures"], path, "figures") : "runs/" + s.name + "/figures";
+  s.report =
+      root["report"] ? text(root["report"], path, "report") : "runs/" + s.name + "/RESULTS.md";
+  s.csv = root["csv"] ? text(root["csv"], path, "csv")
+                      : fs::path(s.report).replace_extension(".csv").string();
+  s.logs_dir = root["logs"] ? text(root["logs"], path, "logs") : "runs/" + s.name;
+  if (root["intro"]) s.intro = text(root["intro"], path, "intro");
+  for (const auto& kv : root) {
+    static const std::set<std::string> keys = {"study", "title", "figures",  "report", "csv",
+                                               "logs",  "intro", "defaults", "runs",   "metrics"};
+    if (!keys.count(kv.first.as<std::string>()))
+      throw InputError(fmt::format("unknown study key '{}'", kv.first.as<std::string>()),
+                       at(kv.first, path));
+  }
+  std::vector<Override> defaults;
+  std::string default_diagram;
+  if (YAML::Node d = root["defaults"]) {
+    defaults = overrides(d["set"], path);
+    if (d["diagram"]) default_diagram = text(d["diagram"], path, "defaults.diagram");
+  }
+  YAML::Node runs = root["runs"];
+  if (!runs || !runs.IsSequence() || runs.size() == 0)
+    throw InputError("'runs' must be a non-empty list", at(runs ? runs : root, path));
+  std::set<std::string> names;
+  for (const auto& r : runs) {
+    RunSpec spec;
+    spec.where = at(r, path);
+    spec.name = text(r["name"], path, "run name");
+    if (!names.insert(spec.name).second)
+      throw InputError(fmt::format("duplicate run name '{}'", spec.name), spec.where);
+    spec.diagram = r["diagram"] ? text(r["diagram"], path, "run diagram") : default_diagram;
+    if (spec.diagram.empty())
+      throw InputError(fmt::format("run '{}' has no diagram", spec.name), spec.where);
+    spec.group = r["group"] ? text(r["group"], path, "run group") : "";
+    spec.overrides = defaults;
+    for (auto& o : overrides(r["set"], path)) spec.overrides.push_back(o);
+    s.runs.push_back(std::move(spec));
+  }
+  if (YAML::Node ms = root["metrics"]) {
+    if (!ms.IsSequence()) throw InputError("'metrics' must be a list", at(ms, path));
+    for (const auto& m : ms) {
+      MetricSpec spec;
+      spec.where = at(m, path);
+      spec.name = text(m["name"], path, "metric name");
+      spec.kind = text(m["kind"], path, "metric kind");
+      if (!metric_kinds().count(spec.kind))
+        throw InputError(fmt::format("unknown metric kind '{}'; expected one of {}", spec.kind,
+                                     fmt::join(metric_kinds(), ", ")),
+                         at(m["kind"], path));
+      if (spec.kind != "stable") spec.signal = text(m["signal"], path, "metric signal");
+      if (m["target"]) spec.target = text(m["target"], path, "metric target");
+      if (m["from"]) spec.from = number(m["from"], path, "metric from");
+      if (m["band"]) spec.band = number(m["band"], path, "metric band");
+      if (m["bound"]) spec.bound = number(m["bound"], path, "metric bound");
+      if (YAML::Node w = m["window"]) {
+        if (!w.IsSequence() || w.size() != 2)
+          throw InputError("window must be [from, to]", at(w, path));
+        spec.window_from = number(w[0], path, "window start");
+        spec.window_to = number(w[1], path, "window end");
+      }
+      s.metrics.push_back(std::move(spec));
+    }
+  }
+  return s;
+}
+
+std::optional<double> compute_metric(const MetricSpec& m, const MemoryLog& log, bool run_ok) {
+  const auto& t = log.t();
+  if (m.kind == "stable") {
+    if (!run_ok) return 0.0;
+    for (const auto& c : log.columns())
+      if (!metrics::bounded(log.column(c), m.bound)) return 0.0;
+    return 1.0;
+  }
+  if (t.empty()) return std::nullopt;
+  const std::vector<double>* y = nullptr;
+  try {
+    y = &log.column(m.signal);
+  } catch (const std::out_of_range&) {
+    throw InputError(fmt::format("metric '{}': signal '{}' is not logged (log it in the diagram's "
+                                 "log.signals)",
+                                 m.name, m.signal),
+                     m.where);
+  }
+  const double t_end = t.back();
+  const double w0 = m.window_from >= 0 ? m.window_from : std::max(m.from, t_end - 2.0);
+  const double w1 = m.window_to >= 0 ? m.window_to : t_end;
+  auto value_of = [&](const std::string& target) -> double {
+    if (target == "final") return metrics::mean(t, *y, t_end - 0.5, t_end);
+    char* end = nullptr;
+    double d = std::strtod(target.c_str(), &end);
+    if (end && *end == '\0' && !target.empty()) return d;
+    try {
+      return metrics::mean(t, log.column(target), w0, w1);
+    } catch (const std::out_of_range&) {
+      throw InputError(fmt::format("metric '{}': target '{}' is neither 'final', a number nor a "
+                                   "logged signal",
+                                   m.name, target),
+                       m.where);
+    }
+  };
+  std::optional<double> v;
+  if (m.kind == "rise_time")
+    v = metrics::rise_time(t, *y, m.from, value_of(m.target));
+  else if (m.kind == "settling_time")
+    v = metrics::settling_time(t, *y, m.from, value_of(m.target), m.band);
+  else if (m.kind == "overshoot")
+    v = metrics::overshoot_percent(t, *y, m.from, value_of(m.target));
+  else if (m.kind == "mean")
+    v = metrics::mean(t, *y, w0, w1);
+  else if (m.kind == "mean_error")
+    v = metrics::mean(t, *y, w0, w1) - value_of(m.target);
+  else if (m.kind == "rms")
+    v = metrics::rms_deviation(t, *y, w0, w1);
+  else if (m.kind == "peak")
+    v = metrics::peak_abs(t, *y, w0, w1);
+  if (v && !std::isfinite(*v)) return std::nullopt;
+  return v;
+}
+
+namespace {
+
+std::string cell(const MetricSpec& m, const std::optional<double>& v) {
+  if (!v) return "—";
+  if (m.kind == "stable") return *v > 0.5 ? "yes" : "**no**";
+  if (std::abs(*v) >= 100 || (*v != 0 && std::abs(*v) < 1e-3)) return fmt::format("{:.3g}", *v);
+  return fmt::format("{:.3f}", *v);
+}
+
+void write_report(const Study& s, const std::vector<RunOutcome>& out) {
+  if (!fs::path(s.report).parent_path().empty())
+    fs::create_directories(fs::path(s.report).parent_path());
+  std::ofstream md(s.report);
+  if (!md) throw RuntimeError(fmt::format("cannot write report '{}'", s.report));
+  md << "<!-- generated by `aidrive study " << s.path << "`; edit "
+     << (s.intro.empty() ? "the study file" : s.intro) << " instead -->\n";
+  if (!s.intro.empty()) {
+    std::ifstream in(s.intro);
+    if (!in) throw InputError(fmt::format("cannot read study intro '{}'", s.intro));
+    md << in.rdbuf() << "\n";
+  } else {
+    md << "# " << s.title << "\n\n";
+  }
+  std::vector<std::string> groups;
+  for (const auto& o : out)
+    if (std::find(groups.begin(), groups.end(), o.group) == groups.end()) groups.push_back(o.group);
+  const fs::path report_dir = fs::path(s.report).parent_path();
+  for (const auto& g : groups) {
+    if (!g.empty()) md << "\n## " << g << "\n\n";
+    md << "| run |";
+    for (const auto& m : s.metrics) md << " " << m.name << " |";
+    md << "\n|---|";
+    for (std::size_t i = 0; i < s.metrics.size(); ++i) md << "---:|";
+    md << "\n";
+    for (const auto& o : out) {
+      if (o.group != g) continue;
+      std::string name = o.name;
+      if (!o.figure.empty())
+        name = fmt::format("[{}]({})", o.name,
+                           fs::relative(o.figure, report_dir.empty() ? "." : report_dir).string());
+      md << "| " << name << " |";
+      for (const auto& m : s.metrics) md << " " << cell(m, o.values.at(m.name)) << " |";
+      md << "\n";
+    }
+    for (const auto& o : out)
+      if (o.group == g && !o.ok) md << "\n`" << o.name << "` stopped: " << o.error << "\n";
+  }
+  std::ofstream csv(s.csv);
+  if (!csv) throw RuntimeError(fmt::format("cannot write '{}'", s.csv));
+  csv << "run,group,ok,t_end";
+  for (const auto& m : s.metrics) csv << "," << m.name;
+  csv << "\n";
+  for (const auto& o : out) {
+    csv << o.name << "," << o.group << "," << (o.ok ? 1 : 0) << "," << o.t_end;
+    for (const auto& m : s.metrics) {
+      const auto& v = o.values.at(m.name);
+      csv << "," << (v ? fmt::format("{}", *v) : "");
+    }
+    csv << "\n";
+  }
+}
+
+}  // namespace
+
+std::vector<RunOutcome> run_study(const Study& s, const Registry& registry,
+                                  const StudyOptions& opt) {
+  std::vector<const RunSpec*> todo;
+  for (const auto& r : s.runs)
+    if (opt.only.empty() || r.name.find(opt.only) != std::string::npos) todo.push_back(&r);
+  if (todo.empty())
+    throw InputError(fmt::format("no run of study '{}' matches '{}'", s.name, opt.only));
+  // Load every diagram first, so a bad run fails before anything is simulated.
+  std::vector<LoadedDiagram> loaded;
+  for (const auto* r : todo) {
+    auto o = r->overrides;
+    o.insert(o.end(), opt.overrides.begin(), opt.overrides.end());
+    try {
+      loaded.push_back(load_diagram_file(r->diagram, registry, o));
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("run '{}': {}", r->name, e.what()), r->where);
+    }
+  }
+  if (opt.figures) fs::create_directories(s.figures_dir);
+  std::vector<RunOutcome> out(todo.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex mutex;
+  std::exception_ptr fatal;
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < todo.size();) {
+      const RunSpec& r = *todo[i];
+      RunOutcome& o = out[i];
+      o.name = r.name;
+      o.group = r.group;
+      try {
+        const std::string dir = s.logs_dir + "/" + r.name;
+        fs::create_directories(dir);
+        MemoryLog mem;
+        CsvLog csv(dir + "/log.csv");
+        struct Tee : LogSink {
+          LogSink *a, *b;
+          void header(const std::vector<std::string>& c) override { a->header(c), b->header(c); }
+          void row(double t, const std::vector<double>& v) override { a->row(t, v), b->row(t, v); }
+          void flush() override { a->flush(), b->flush(); }
+        } tee;
+        tee.a = &mem;
+        tee.b = &csv;
+        Simulator sim(*loaded[i].diagram, loaded[i].time);
+        sim.set_log(&tee, loaded[i].log);
+        auto t0 = std::chrono::steady_clock::now();
+        try {
+          RunStats st = sim.run();
+          o.ok = st.completed;
+          o.t_end = st.t_end;
+        } catch (const RuntimeError& e) {
+          o.ok = false;
+          o.error = e.what();
+          o.t_end = mem.t().empty() ? 0 : mem.t().back();
+        }
+        o.wall_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        for (const auto& m : s.metrics) o.values[m.name] = compute_metric(m, mem, o.ok);
+        if (opt.figures && !loaded[i].plot.empty() && !mem.t().empty()) {
+          o.figure = s.figures_dir + "/" + r.name + ".png";
+          plot_log(dir + "/log.csv", loaded[i].plot, o.figure, r.name);
+        }
+        std::lock_guard lock(mutex);
+        ++done;
+        if (opt.progress)
+          opt.progress(fmt::format("[{}/{}] {} {} ({:.1f} s simulated in {:.1f} s)", done.load(),
+                                   todo.size(), r.name, o.ok ? "ok" : "STOPPED", o.t_end,
+                                   o.wall_seconds));
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!fatal) fatal = std::current_exception();
+        next = todo.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const int jobs = std::max(1, std::min<int>(opt.jobs, static_cast<int>(todo.size())));
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  if (fatal) std::rethrow_exception(fatal);
+  write_report(s, out);
+  return out;
+}
+
+}  // namespace aidrive

@@ -1,0 +1,69 @@
+// A study: many runs of diagrams with overrides, their figures, and a table of
+// metrics written as Markdown and CSV. `aidrive study FILE` runs one; tests
+// run reduced ones through run_study().
+#pragma once
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/csv_log.hpp"
+#include "engine/loader.hpp"
+#include "engine/registry.hpp"
+
+namespace aidrive {
+
+struct MetricSpec {
+  std::string name;  ///< column title
+  std::string
+      kind;  ///< rise_time | settling_time | overshoot | mean | mean_error | rms | peak | stable
+  std::string signal;            ///< "block.port[i]"
+  std::string target = "final";  ///< "final" (mean of the last 0.5 s), a number, or a signal
+  double from = 0;               ///< step time (s) for step-response metrics
+  double band = 0.02;            ///< settling band
+  double window_from = -1, window_to = -1;  ///< for mean/rms/peak (default: last 2 s)
+  double bound = 1e3;                       ///< stable: every logged |value| below this
+  std::string where;
+};
+
+struct RunSpec {
+  std::string name, diagram, group;
+  std::vector<Override> overrides;
+  std::string where;
+};
+
+struct Study {
+  std::string name, title, path;
+  std::string figures_dir, report, csv, intro, logs_dir;
+  std::vector<RunSpec> runs;
+  std::vector<MetricSpec> metrics;
+};
+
+struct RunOutcome {
+  std::string name, group;
+  bool ok = false;    ///< ran to its duration without an error
+  std::string error;  ///< the error, when !ok
+  double t_end = 0, wall_seconds = 0;
+  std::map<std::string, std::optional<double>> values;  ///< metric name -> value (empty = n/a)
+  std::string figure;                                   ///< PNG path, if drawn
+};
+
+struct StudyOptions {
+  int jobs = 1;
+  bool figures = true;
+  std::string only;                 ///< run names containing this string (empty = all)
+  std::vector<Override> overrides;  ///< applied to every run, after its own
+  std::function<void(const std::string&)> progress;  ///< one line per finished run
+};
+
+/// Reads a study file; paths inside are relative to the current directory.
+Study load_study(const std::string& path);
+/// Runs it; writes logs, figures (if options.figures), the Markdown report and the CSV.
+std::vector<RunOutcome> run_study(const Study& study, const Registry& registry,
+                                  const StudyOptions& options);
+/// The value of one metric on one log (empty when undefined, e.g. never settles).
+std::optional<double> compute_metric(const MetricSpec& m, const MemoryLog& log, bool run_ok);
+
+}  // namespace aidrive

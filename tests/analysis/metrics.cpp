@@ -1,0 +1,111 @@
+// Metrics against closed forms of first- and second-order step responses.
+#include "analysis/metrics.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "analysis/study.hpp"
+#include "engine/errors.hpp"
+#include "tests/support/sim_helpers.hpp"
+
+namespace m = aidrive::metrics;
+
+namespace {
+struct Signal {
+  std::vector<double> t, y;
+};
+Signal sampled(double t_end, double dt, const std::function<double(double)>& f) {
+  Signal s;
+  for (int k = 0; k * dt <= t_end + 1e-12; ++k) {
+    s.t.push_back(k * dt);
+    s.y.push_back(f(k * dt));
+  }
+  return s;
+}
+}  // namespace
+
+TEST_CASE("first-order step: rise time is tau ln 9, 2% settling tau ln 50", "[analysis]") {
+  const double tau = 0.2, t0 = 1.0, dt = 1e-4;
+  auto s = sampled(5, dt,
+                   [&](double t) { return t < t0 ? 0.0 : 3.0 * (1 - std::exp(-(t - t0) / tau)); });
+  CHECK(*m::rise_time(s.t, s.y, t0, 3.0) == Approx(tau * std::log(9.0)).margin(2 * dt));
+  CHECK(*m::settling_time(s.t, s.y, t0, 3.0) == Approx(tau * std::log(50.0)).margin(2 * dt));
+  CHECK(m::overshoot_percent(s.t, s.y, t0, 3.0) == Approx(0).margin(1e-9));
+  CHECK(m::mean(s.t, s.y, 4, 5) == Approx(3.0).epsilon(1e-6));
+}
+
+TEST_CASE("second-order step: overshoot is exp(-zeta pi / sqrt(1 - zeta^2))", "[analysis]") {
+  const double zeta = 0.3, wn = 5, t0 = 0.5, wd = wn * std::sqrt(1 - zeta * zeta);
+  auto s = sampled(10, 1e-4, [&](double t) {
+    if (t < t0) return 0.0;
+    double u = t - t0;
+    return 1 - std::exp(-zeta * wn * u) *
+                   (std::cos(wd * u) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * u));
+  });
+  CHECK(m::overshoot_percent(s.t, s.y, t0, 1.0) ==
+        Approx(100 * std::exp(-zeta * M_PI / std::sqrt(1 - zeta * zeta))).epsilon(1e-3));
+  auto ts = m::settling_time(s.t, s.y, t0, 1.0);
+  REQUIRE(ts);
+  CHECK(*ts > 2.0);  // the envelope exp(-zeta wn t) reaches 2 % after about 2.6 s
+  CHECK(*ts < 3.0);
+}
+
+TEST_CASE("metrics say when a signal never settles or never rises", "[analysis]") {
+  auto s = sampled(5, 0.01, [](double t) { return std::sin(10 * t); });
+  CHECK_FALSE(m::settling_time(s.t, s.y, 0, 0.5).has_value());
+  CHECK_FALSE(m::rise_time(s.t, s.y, 0, 5.0).has_value());
+  CHECK(m::rms_deviation(s.t, s.y, 0, 5) == Approx(std::sqrt(0.5)).epsilon(0.02));
+  CHECK(m::peak_abs(s.t, s.y, 0, 5) == Approx(1).epsilon(1e-3));
+  CHECK_FALSE(m::bounded(std::vector<double>{1, NAN}, 10));
+  CHECK_FALSE(m::bounded(std::vector<double>{1, 20}, 10));
+  CHECK(m::bounded(std::vector<double>{1, -2}, 10));
+}
+
+TEST_CASE("a study runs every run, writes the report, table and figures", "[analysis][study]") {
+  namespace fs = std::filesystem;
+  auto study = aidrive::load_study(aidrive::test::source_path("examples/oscillator_study.yaml"));
+  fs::path dir = fs::temp_directory_path() / "aidrive_study_test";
+  fs::remove_all(dir);
+  study.figures_dir = (dir / "figures").string();
+  study.report = (dir / "RESULTS.md").string();
+  study.csv = (dir / "RESULTS.csv").string();
+  study.logs_dir = (dir / "logs").string();
+  for (auto& r : study.runs) r.diagram = aidrive::test::source_path(r.diagram);
+  aidrive::StudyOptions opt;
+  opt.jobs = 2;
+  int lines = 0;
+  opt.progress = [&](const std::string&) { ++lines; };
+  auto out = aidrive::run_study(study, aidrive::test::all_blocks(), opt);
+  REQUIRE(out.size() == 3);
+  CHECK(lines == 3);
+  for (const auto& o : out) {
+    CHECK(o.ok);
+    CHECK(fs::file_size(o.figure) > 10000);
+    CHECK(*o.values.at("stable") == 1.0);
+    CHECK(*o.values.at("final") == Approx(0.25).epsilon(0.01));  // 1 / omega^2
+  }
+  // More damping: less overshoot.
+  CHECK(*out[0].values.at("overshoot [%]") > *out[1].values.at("overshoot [%]"));
+  CHECK(*out[1].values.at("overshoot [%]") > *out[2].values.at("overshoot [%]"));
+  std::ifstream md(study.report);
+  std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  CHECK(text.find("## critically damped") != std::string::npos);
+  CHECK(text.find("| [damping-0.4](figures/damping-0.4.png) |") != std::string::npos);
+  CHECK(fs::exists(study.csv));
+}
+
+TEST_CASE("a study with a bad run or metric is rejected before running", "[analysis][study]") {
+  namespace fs = std::filesystem;
+  fs::path f = fs::temp_directory_path() / "aidrive_bad_study.yaml";
+  std::ofstream(f) << "runs:\n  - {name: a, diagram: nothere.yaml}\nmetrics:\n  - {name: x, kind: "
+                      "bogus, signal: a.b}\n";
+  CHECK_THROWS_WITH(aidrive::load_study(f.string()),
+                    Catch::Matchers::Contains("unknown metric kind 'bogus'"));
+  std::ofstream(f) << "runs:\n  - {name: a, diagram: nothere.yaml}\n";
+  auto s = aidrive::load_study(f.string());
+  CHECK_THROWS_WITH(
+      aidrive::run_study(s, aidrive::test::all_blocks(), {}),
+      Catch::Matchers::Contains("run 'a'") && Catch::Matchers::Contains("does not exist"));
+}
