@@ -32,7 +32,6 @@ std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     if (c == '"' || c == '\\') out += '\\';
-    if (c == '_') out += "\\\\";  // no enhanced-text subscripts
     out += c;
   }
   return out;
