@@ -43,7 +43,7 @@ void DfDmuV::output(const Context& c, std::span<Vector> y) {
 }
 
 BlockDoc df_dmu_v_doc() {
-  return {
+  BlockDoc doc{
       "df_dmu_v",
       "Gradient for the causal states: Pi_v eps_v~ (+ (I⊗dy_dv)^T Pi_y eps_y~, eq. 5.18) "
       "+ c * below on order 0 (eq. 5.4, 6.1)",
@@ -52,6 +52,9 @@ BlockDoc df_dmu_v_doc() {
        {"below", "n_v", "message from the layer below (its up)"},
        {"eps_y", "n_y*(order+1)", "eps_y~ (only with dy_dv)"}},
       {{"grad", "n_v*(order+1)", "dF/dmu_v~ including c * below"}}};
+  for (auto& p : doc.params)
+    if (p.name == "n_y") p.fallback = "none; required with dy_dv";
+  return doc;
 }
 
 }  // namespace aidrive
