@@ -150,15 +150,28 @@ int cmd_blocks(const std::string& only) {
     const BlockDoc& doc = entry.doc;
     std::cout << fmt::format("{}\n  {}\n", type, doc.summary);
     if (!doc.params.empty()) std::cout << "  parameters:\n";
+    // Column widths from the longest entries of this block.
+    std::size_t name_w = 8, value_w = 10;
+    for (const auto& p : doc.params) {
+      name_w = std::max(name_w, p.name.size());
+      value_w = std::max(value_w, p.fallback.size() + 2);
+    }
+    for (const auto* list : {&doc.inputs, &doc.outputs})
+      for (const auto& p : *list) {
+        name_w = std::max(name_w, p.name.size());
+        value_w = std::max(value_w, p.size.size() + 2);
+      }
+    value_w = std::min<std::size_t>(value_w, 24);
     for (const auto& p : doc.params)
-      std::cout << fmt::format("    {:<16} {:<14} {}\n", p.name,
-                               p.fallback.empty() ? "(required)" : "= " + p.fallback, p.doc);
-    auto ports = [](const char* what, const std::vector<PortDoc>& list) {
+      std::cout << fmt::format("    {:<{}} {:<{}} {}\n", p.name, name_w,
+                               p.fallback.empty() ? "(required)" : "= " + p.fallback, value_w,
+                               p.doc);
+    auto ports = [&](const char* what, const std::vector<PortDoc>& list) {
       if (list.empty()) return;
       std::cout << fmt::format("  {}:\n", what);
       for (const auto& p : list)
-        std::cout << fmt::format("    {:<16} {:<14} {}\n", p.name,
-                                 p.size.empty() ? "" : "[" + p.size + "]", p.doc);
+        std::cout << fmt::format("    {:<{}} {:<{}} {}\n", p.name, name_w,
+                                 p.size.empty() ? "" : "[" + p.size + "]", value_w, p.doc);
     };
     ports("inputs", doc.inputs);
     ports("outputs", doc.outputs);
