@@ -1,0 +1,97 @@
+#include "plant/drivetrain.hpp"
+
+#include <cmath>
+
+#include "plant/sizes.hpp"
+
+namespace aidrive {
+
+namespace {
+enum In { kTorque, kLoad };
+enum Out { kMotorSpeed, kMotorAngle, kSpeed, kAngle, kEnergy };
+}  // namespace
+
+BlockDoc Drivetrain::doc() {
+  return {
+      "drivetrain",
+      "per side: gearbox-side inertia, compliant transmission and linked wheels, with "
+      "viscous and Coulomb gearbox friction (speeds at the wheel axle)",
+      {{"motor_inertia", "", "J_1, kg m^2: rotor through the gearbox, N^2 J_rotor"},
+       {"wheel_inertia", "", "J_2, kg m^2: the side's linked wheels"},
+       {"stiffness", "", "k_s, N m/rad: transmission torsional stiffness"},
+       {"damping", "", "c_s, N m s/rad: transmission torsional damping"},
+       {"viscous", "", "b, N m s/rad: gearbox viscous friction"},
+       {"coulomb", "", "tau_c, N m: gearbox Coulomb friction"},
+       {"coulomb_speed", "", "w_c, rad/s: smoothing speed of the Coulomb term (tanh)"}},
+      {{"torque", "n", "motor torque at the gearbox output, N m"},
+       {"load", "n", "torque of the ground against the wheels of each side, N m"}},
+      {{"motor_speed", "n", "gearbox output speed w_1 (drives the back-EMF), rad/s"},
+       {"speed", "n", "wheel speed w_2, rad/s"},
+       {"angle", "n", "wheel angle theta, rad"},
+       {"energy", "1", "kinetic and elastic energy (J_1 w_1^2 + J_2 w_2^2 + k_s phi^2) / 2, J"}}};
+}
+
+Drivetrain::Drivetrain(const Params& p)
+    : name_(p.block()),
+      motor_inertia_(p.number("motor_inertia")),
+      wheel_inertia_(p.number("wheel_inertia")),
+      stiffness_(p.number("stiffness")),
+      damping_(p.number("damping")),
+      viscous_(p.number("viscous")),
+      coulomb_(p.number("coulomb")),
+      coulomb_speed_(p.number("coulomb_speed")) {
+  p.require(motor_inertia_ > 0, "motor_inertia", "must be positive");
+  p.require(wheel_inertia_ > 0, "wheel_inertia", "must be positive");
+  p.require(stiffness_ > 0, "stiffness", "must be positive");
+  p.require(damping_ >= 0, "damping", "must not be negative");
+  p.require(viscous_ >= 0, "viscous", "must not be negative");
+  p.require(coulomb_ >= 0, "coulomb", "must not be negative");
+  p.require(coulomb_speed_ > 0, "coulomb_speed", "must be positive");
+  add_input("torque");
+  add_input("load");
+  add_output("motor_speed");
+  add_output("motor_angle");
+  add_output("speed");
+  add_output("angle");
+  add_output("energy", 1);
+}
+
+void Drivetrain::infer_sizes(std::vector<int>& in, std::vector<int>& out) const {
+  unify_sizes(in, out, {kTorque, kLoad}, {kMotorSpeed, kMotorAngle, kSpeed, kAngle});
+}
+
+void Drivetrain::configure(const std::vector<int>& in, const std::vector<int>& out) {
+  n_ = in[kTorque];
+  check_port_size(name_, "drivetrain", "load", in[kLoad], n_);
+  check_port_size(name_, "drivetrain", "motor_speed", out[kMotorSpeed], n_);
+  check_port_size(name_, "drivetrain", "motor_angle", out[kMotorAngle], n_);
+  check_port_size(name_, "drivetrain", "speed", out[kSpeed], n_);
+  check_port_size(name_, "drivetrain", "angle", out[kAngle], n_);
+}
+
+// State layout: [w_1 (n), w_2 (n), phi (n), theta (n)].
+void Drivetrain::output(const Context& c, std::span<Vector> y) {
+  y[kMotorSpeed] = c.xc.segment(0, n_);
+  y[kMotorAngle] = c.xc.segment(3 * n_, n_) + c.xc.segment(2 * n_, n_);
+  y[kSpeed] = c.xc.segment(n_, n_);
+  y[kAngle] = c.xc.segment(3 * n_, n_);
+  y[kEnergy][0] = 0.5 * (motor_inertia_ * c.xc.segment(0, n_).squaredNorm() +
+                         wheel_inertia_ * c.xc.segment(n_, n_).squaredNorm() +
+                         stiffness_ * c.xc.segment(2 * n_, n_).squaredNorm());
+}
+
+void Drivetrain::derivatives(const Context& c, VecMap dxc) {
+  const Vector& tau = c.u(kTorque);
+  const Vector& load = c.u(kLoad);
+  for (int j = 0; j < n_; ++j) {
+    const double w1 = c.xc[j], w2 = c.xc[n_ + j], phi = c.xc[2 * n_ + j];
+    const double friction = viscous_ * w1 + coulomb_ * std::tanh(w1 / coulomb_speed_);
+    const double shaft = stiffness_ * phi + damping_ * (w1 - w2);  // tau_s
+    dxc[j] = (tau[j] - friction - shaft) / motor_inertia_;
+    dxc[n_ + j] = (shaft - load[j]) / wheel_inertia_;
+    dxc[2 * n_ + j] = w1 - w2;
+    dxc[3 * n_ + j] = w2;
+  }
+}
+
+}  // namespace aidrive

@@ -1,0 +1,42 @@
+// Drivetrain of each drive side: the motor rotor seen through the gearbox
+// (inertia J_1 = N^2 J_rotor at the wheel axle) drives the two mechanically
+// linked wheels of the side (one rigid inertia J_2) through a compliant
+// transmission (gearbox, shafts and the front-rear link: stiffness k_s,
+// damping c_s). The gearbox has viscous and smoothed Coulomb friction. All
+// speeds are at the wheel axle. Continuous state per side: the motor-side
+// speed w_1, the wheel speed w_2, the transmission twist phi and the wheel
+// angle theta (for the encoders):
+//   J_1 w_1' = tau - b w_1 - tau_c tanh(w_1 / w_c) - tau_s
+//   J_2 w_2' = tau_s - tau_load,          tau_s = k_s phi + c_s (w_1 - w_2)
+//   phi' = w_1 - w_2,                     theta' = w_2
+// tau_load is the torque of the ground against the wheels (from the contact).
+// The compliance is what lets stick-slip develop: a drive whose torque falls
+// with speed (back-EMF) through a rigid shaft either sticks or slides steadily
+// (docs/plant.md).
+#pragma once
+
+#include "engine/block.hpp"
+#include "engine/params.hpp"
+#include "engine/registry.hpp"
+
+namespace aidrive {
+
+class Drivetrain : public Block {
+ public:
+  explicit Drivetrain(const Params& p);
+  static BlockDoc doc();
+
+  void infer_sizes(std::vector<int>& in, std::vector<int>& out) const override;
+  void configure(const std::vector<int>& in, const std::vector<int>& out) override;
+  int continuous_state_size() const override { return 4 * n_; }
+  bool feedthrough(int, int) const override { return false; }
+  void output(const Context& c, std::span<Vector> y) override;
+  void derivatives(const Context& c, VecMap dxc) override;
+
+ private:
+  std::string name_;
+  double motor_inertia_, wheel_inertia_, stiffness_, damping_, viscous_, coulomb_, coulomb_speed_;
+  int n_ = 0;
+};
+
+}  // namespace aidrive

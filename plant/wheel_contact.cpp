@@ -1,0 +1,162 @@
+#include "plant/wheel_contact.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "plant/sizes.hpp"
+
+namespace aidrive {
+
+namespace {
+enum In { kWheelSpeed, kTwist };
+enum Out { kWrench, kLoad, kEnergy };
+
+Eigen::Vector2d pair(const Params& p, const std::string& name) {
+  Eigen::VectorXd v = p.vector(name);
+  if (v.size() == 1) return Eigen::Vector2d::Constant(v[0]);
+  p.require(v.size() == 2, name, "expected a number or [longitudinal, lateral]");
+  return v;
+}
+}  // namespace
+
+BlockDoc WheelContact::doc() {
+  return {
+      "wheel_contact",
+      "wheel-ground contacts of a skid-steer vehicle: 2-D LuGre bristles with Stribeck "
+      "friction (stick-slip), wrench on the chassis and load torque per side",
+      {{"wheel_positions", "",
+        "k x 2 matrix: [x forward, y left] of each contact patch from the "
+        "centre of mass, m"},
+       {"wheel_sides", "", "k side indices: which wheel_speed element drives each wheel"},
+       {"wheel_radius", "", "r, m"},
+       {"normal_load", "", "N per wheel (a number for all, or k numbers), newton"},
+       {"mu_kinetic", "", "[longitudinal, lateral] kinetic friction coefficients mu_k"},
+       {"mu_static", "", "[longitudinal, lateral] static friction coefficients mu_s >= mu_k"},
+       {"stribeck_velocity", "", "v_s, m/s: slip speed of the static-to-kinetic transition"},
+       {"bristle_stiffness", "", "sigma0 [longitudinal, lateral], N/m: tyre compliance"},
+       {"bristle_damping", "", "sigma1 [longitudinal, lateral], N s/m: bristle damping at stick"},
+       {"damping_velocity", "", "v_d, m/s: slip speed over which sigma1 fades (passivity)"},
+       {"slip_viscous", "0", "sigma2 [longitudinal, lateral], N s/m: viscous slip friction"},
+       {"on_box", "false", "wheels suspended: no ground contact, every force zero"}},
+      {{"wheel_speed", "max(wheel_sides)+1", "wheel speed per side, rad/s"},
+       {"twist", "3", "body velocity [v_x, v_y, omega] (body frame), m/s, rad/s"}},
+      {{"wrench", "3", "ground on chassis [F_x, F_y, M_z] (body frame), N, N m"},
+       {"load", "max(wheel_sides)+1", "ground torque against the wheels of each side, N m"},
+       {"energy", "1", "elastic energy of the bristles sum sigma0 z^2 / 2, J"}}};
+}
+
+WheelContact::WheelContact(const Params& p)
+    : name_(p.block()),
+      positions_(p.matrix("wheel_positions")),
+      radius_(p.number("wheel_radius")),
+      mu_k_(pair(p, "mu_kinetic")),
+      mu_s_(pair(p, "mu_static")),
+      sigma0_(pair(p, "bristle_stiffness")),
+      sigma1_(pair(p, "bristle_damping")),
+      sigma2_(p.has("slip_viscous") ? pair(p, "slip_viscous") : Eigen::Vector2d::Zero()),
+      stribeck_velocity_(p.number("stribeck_velocity")),
+      stribeck_exponent_(p.number("stribeck_exponent")),
+      damping_velocity_(p.number("damping_velocity")),
+      on_box_(p.boolean("on_box", false)) {
+  const int k = static_cast<int>(positions_.rows());
+  p.require(positions_.cols() == 2 && k > 0, "wheel_positions", "expected rows of [x, y]");
+  Eigen::VectorXd sides = p.vector("wheel_sides");
+  p.require(sides.size() == k, "wheel_sides", fmt::format("expected {} side indices", k));
+  sides_.resize(k);
+  for (int i = 0; i < k; ++i) {
+    p.require(sides[i] >= 0 && sides[i] == std::floor(sides[i]), "wheel_sides",
+              "expected non-negative integers");
+    sides_[i] = static_cast<int>(sides[i]);
+  }
+  sides_count_ = sides_.maxCoeff() + 1;
+  Eigen::VectorXd normal = p.vector("normal_load");
+  p.require(normal.size() == 1 || normal.size() == k, "normal_load",
+            fmt::format("expected a number or {} numbers", k));
+  normal_ = normal.size() == 1 ? Eigen::VectorXd::Constant(k, normal[0]) : normal;
+  p.require((normal_.array() > 0).all(), "normal_load", "must be positive");
+  p.require(radius_ > 0, "wheel_radius", "must be positive");
+  p.require((mu_k_.array() > 0).all(), "mu_kinetic", "must be positive");
+  p.require((mu_s_.array() >= mu_k_.array()).all(), "mu_static",
+            "must be at least mu_kinetic (static friction exceeds kinetic friction)");
+  p.require(stribeck_velocity_ > 0, "stribeck_velocity", "must be positive");
+  p.require(stribeck_exponent_ > 0, "stribeck_exponent", "must be positive");
+  p.require((sigma0_.array() > 0).all(), "bristle_stiffness", "must be positive");
+  p.require((sigma1_.array() >= 0).all(), "bristle_damping", "must not be negative");
+  p.require((sigma2_.array() >= 0).all(), "slip_viscous", "must not be negative");
+  p.require(damping_velocity_ > 0, "damping_velocity", "must be positive");
+  // Passivity: the friction element dissipates power P = F.s - d/dt(sigma0 z^2/2) >= 0 if
+  // sigma1_j(|s|) |M s| <= 4 N mu_j(|s|)^2 (docs/plant.md). With
+  // max_v exp(-(v/v_d)^2) v = v_d / sqrt(2e) and |M s| <= max(mu_s) |s|, it suffices that
+  // sigma1_j v_d max(mu_s) / sqrt(2e) <= 4 min(N) mu_kj^2.
+  const double worst = damping_velocity_ * mu_s_.maxCoeff() / std::sqrt(2.0 * std::exp(1.0));
+  for (int j = 0; j < 2; ++j) {
+    const double bound = 4.0 * normal_.minCoeff() * mu_k_[j] * mu_k_[j] / worst;
+    p.require(sigma1_[j] <= bound, "bristle_damping",
+              fmt::format("{} exceeds {:.4g}: the contact would not be passive (it could create "
+                          "energy); lower it or damping_velocity",
+                          sigma1_[j], bound));
+  }
+  add_input("wheel_speed", sides_count_);
+  add_input("twist", 3);
+  add_output("wrench", 3);
+  add_output("load", sides_count_);
+  add_output("energy", 1);
+}
+
+void WheelContact::configure(const std::vector<int>&, const std::vector<int>&) {}
+
+bool WheelContact::feedthrough(int out, int) const {
+  // The forces see the slip through sigma1 z' and sigma2 s; the stored energy does not.
+  const bool damped = (sigma1_.array() > 0).any() || (sigma2_.array() > 0).any();
+  return out != kEnergy && !on_box_ && damped;
+}
+
+WheelContact::Patch WheelContact::patch(const Context& c, int i) const {
+  const Vector& w = c.u(kWheelSpeed);
+  const Vector& twist = c.u(kTwist);
+  const double x = positions_(i, 0), y = positions_(i, 1);
+  Patch out;
+  out.slip = {twist[0] - twist[2] * y - radius_ * w[sides_[i]], twist[1] + twist[2] * x};
+  const Eigen::Vector2d z = c.xc.segment<2>(2 * i);
+  const double speed = out.slip.norm();
+  const double stribeck = std::exp(-std::pow(speed / stribeck_velocity_, stribeck_exponent_));
+  const Eigen::Vector2d mu = mu_k_ + (mu_s_ - mu_k_) * stribeck;  // mu_j(|s|)
+  const double m_slip = mu.cwiseProduct(out.slip).norm();         // |M s|
+  const double fade = std::exp(-std::pow(speed / damping_velocity_, 2));
+  for (int j = 0; j < 2; ++j) {
+    const double alpha = sigma0_[j] * m_slip / (normal_[i] * mu[j] * mu[j]);
+    out.zdot[j] = out.slip[j] - alpha * z[j];  // z' = s - sigma0 |M s| / (N mu^2) z
+    out.force[j] =
+        -(sigma0_[j] * z[j] + sigma1_[j] * fade * out.zdot[j] + sigma2_[j] * out.slip[j]);
+  }
+  return out;
+}
+
+void WheelContact::output(const Context& c, std::span<Vector> y) {
+  y[kWrench].setZero();
+  y[kLoad].setZero();
+  double energy = 0.0;
+  for (int i = 0; i < wheels(); ++i) {
+    const Eigen::Vector2d z = c.xc.segment<2>(2 * i);
+    energy += 0.5 * sigma0_.dot(z.cwiseProduct(z));
+    if (on_box_) continue;
+    const Patch pt = patch(c, i);
+    y[kWrench][0] += pt.force[0];
+    y[kWrench][1] += pt.force[1];
+    y[kWrench][2] +=
+        positions_(i, 0) * pt.force[1] - positions_(i, 1) * pt.force[0];  // M = x F_y - y F_x
+    y[kLoad][sides_[i]] += radius_ * pt.force[0];  // ground force at the tread, r below the axle
+  }
+  y[kEnergy][0] = energy;
+}
+
+void WheelContact::derivatives(const Context& c, VecMap dxc) {
+  if (on_box_) {
+    dxc.setZero();
+    return;
+  }
+  for (int i = 0; i < wheels(); ++i) dxc.segment<2>(2 * i) = patch(c, i).zdot;
+}
+
+}  // namespace aidrive

@@ -1,0 +1,60 @@
+// Wheel-ground contacts of a skid-steer vehicle: one 2-D LuGre bristle model
+// per wheel (longitudinal and lateral), so that static friction above kinetic
+// friction (Stribeck) and the tyre's compliance make stick-slip emerge from the
+// dynamics. Continuous state: bristle deflections z = [z_x, z_y] per wheel (m).
+//
+// For wheel i at (x_i, y_i) on side s_i, with the body twist (v_x, v_y, omega)
+// and the side's wheel speed w, the slip of the tread against the ground is
+//   s = (v_x - omega y_i - r w,  v_y + omega x_i)                (body frame)
+// With M(|s|) = diag(mu_x(|s|), mu_y(|s|)) and mu_j(v) = mu_kj + (mu_sj - mu_kj)
+// exp(-(v/v_s)^delta):
+//   z_j' = s_j - sigma0_j |M s| / (N mu_j^2) z_j
+//   F_j  = -(sigma0_j z_j + sigma1_j exp(-(|s|/v_d)^2) z_j' + sigma2_j s_j)
+// In steady sliding F = -N M^2 s / |M s| - sigma2 s: the force on the friction
+// ellipse (F_x/mu_x)^2 + (F_y/mu_y)^2 = N^2 that dissipates most (maximum
+// dissipation), reduced to Coulomb friction mu_k N at high slip and rising
+// to mu_s N near zero slip. The velocity-dependent sigma1 keeps the model
+// passive (checked at construction, docs/plant.md).
+// Outputs: the wrench of the ground on the chassis and the load torque
+// r sum(F_x) on each side's wheels. on_box: no contact (all forces zero).
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "engine/block.hpp"
+#include "engine/params.hpp"
+#include "engine/registry.hpp"
+
+namespace aidrive {
+
+class WheelContact : public Block {
+ public:
+  explicit WheelContact(const Params& p);
+  static BlockDoc doc();
+
+  void configure(const std::vector<int>& in, const std::vector<int>& out) override;
+  int continuous_state_size() const override { return 2 * wheels(); }
+  bool feedthrough(int out, int in) const override;
+  void output(const Context& c, std::span<Vector> y) override;
+  void derivatives(const Context& c, VecMap dxc) override;
+
+ private:
+  int wheels() const { return static_cast<int>(positions_.rows()); }
+  /// Slip, bristle rate and force of wheel i (no allocation).
+  struct Patch {
+    Eigen::Vector2d slip, zdot, force;
+  };
+  Patch patch(const Context& c, int i) const;
+
+  std::string name_;
+  Eigen::MatrixXd positions_;  ///< k x 2: x forward, y left, from the centre of mass
+  Eigen::VectorXi sides_;      ///< k: index into wheel_speed
+  Eigen::VectorXd normal_;     ///< k: normal load, N
+  double radius_;
+  Eigen::Vector2d mu_k_, mu_s_, sigma0_, sigma1_, sigma2_;
+  double stribeck_velocity_, stribeck_exponent_, damping_velocity_;
+  bool on_box_;
+  int sides_count_ = 0;
+};
+
+}  // namespace aidrive

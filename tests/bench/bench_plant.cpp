@@ -1,0 +1,84 @@
+// Real-time factor of the simulated Jackal alone: 20 s of driving on the ground
+// in a circle, integrated with CVODE BDF, in each control mode.
+//   bench_plant [repetitions (default 5)] [duration s (default 20)]
+// Prints, per case, the median wall time over the repetitions, the real-time
+// factor (simulated / wall), and the solver statistics of one run.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "blocks/generic/register.hpp"
+#include "engine/loader.hpp"
+#include "engine/simulator.hpp"
+#include "plant/register.hpp"
+
+namespace {
+
+using namespace aidrive;
+
+struct Case {
+  std::string name, mode, command, extra;
+};
+
+std::string diagram(const Case& c, double duration, const std::string& jackal_yaml) {
+  return fmt::format(R"(
+diagram: bench-plant
+time: {{duration: {}, solver: cvode-bdf, rtol: 1.0e-6, atol: 1.0e-8}}
+blocks:
+  cmd: {{type: constant, value: {}}}
+  plant: {{type: jackal_sim, include: {}, mode: {}{}}}
+wires:
+  - cmd.out -> plant.command
+)",
+                     duration, c.command, jackal_yaml, c.mode, c.extra);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  const double duration = argc > 2 ? std::atof(argv[2]) : 20.0;
+  const std::string jackal_yaml =
+      (std::filesystem::path(__FILE__).parent_path() / "../../diagrams/plants/jackal.yaml")
+          .lexically_normal()
+          .string();
+  Registry registry;
+  register_generic_blocks(registry);
+  register_plant_blocks(registry);
+
+  // The thesis' circle (v, omega) = (0.2, 0.4): wheel speeds (0.894, 3.188) rad/s (DESIGN.md 5);
+  // in PWM mode the duties that give about the same circle open loop.
+  const std::vector<Case> cases = {
+      {"pwm circle", "pwm", "[0.12, 0.24]", ""},
+      {"velocity circle, MCU 1 kHz", "velocity", "[0.894, 3.188]", ""},
+      {"velocity circle, MCU 250 Hz", "velocity", "[0.894, 3.188]", ", mcu_rate: 250"},
+      {"twist circle, MCU 1 kHz", "twist", "[0.2, 0.4]", ""},
+  };
+  fmt::print(
+      "bench_plant: {} s of simulated driving on the ground, CVODE BDF rtol 1e-6 atol 1e-8, "
+      "median of {} runs\n",
+      duration, repetitions);
+  fmt::print("{:<30} {:>9} {:>9} {:>9} {:>10} {:>10}\n", "case", "wall [s]", "RTF [x]", "restarts",
+             "RHS evals", "RHS/sim s");
+  for (const Case& c : cases) {
+    std::vector<double> walls;
+    RunStats stats;
+    for (int r = 0; r < repetitions; ++r) {
+      LoadedDiagram d = load_diagram_string(diagram(c, duration, jackal_yaml), registry);
+      Simulator sim(*d.diagram, d.time);
+      sim.set_log(nullptr, LogSpec{});
+      const auto t0 = std::chrono::steady_clock::now();
+      stats = sim.run();
+      walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(walls.begin(), walls.end());
+    const double wall = walls[walls.size() / 2];
+    fmt::print("{:<30} {:>9.3f} {:>9.1f} {:>9} {:>10} {:>10.0f}\n", c.name, wall, duration / wall,
+               stats.solver_restarts, stats.rhs_evals, stats.rhs_evals / duration);
+  }
+  return 0;
+}
