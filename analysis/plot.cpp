@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -37,39 +38,50 @@ std::string escape(const std::string& s) {
   return out;
 }
 
-}  // namespace
+// One line of a panel: a column of a log file.
+struct Series {
+  std::string log_path;
+  int column;  // 1-based gnuplot column
+  std::string label;
+};
 
-void plot_log(const std::string& log_path, const std::vector<PlotPanel>& panels,
-              const std::string& png_path, const std::string& title) {
-  if (panels.empty()) throw InputError("nothing to plot: give at least one signal");
-  auto cols = read_header(log_path);
+struct Drawn {
+  std::string title;
+  std::vector<Series> lines;
+  double ymin = std::numeric_limits<double>::quiet_NaN();
+  double ymax = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Columns of `cols` that a signal names: "b.port" every element, "b.port[i]" one.
+std::vector<int> columns_of(const std::vector<std::string>& cols, const std::string& sig) {
+  const bool whole = sig.find('[') == std::string::npos;
+  std::vector<int> out;
+  for (std::size_t c = 1; c < cols.size(); ++c)
+    if (whole ? cols[c].rfind(sig + "[", 0) == 0 : cols[c] == sig)
+      out.push_back(static_cast<int>(c) + 1);
+  return out;
+}
+
+void draw(const std::vector<Drawn>& panels, const std::string& png_path, const std::string& title) {
   std::string script = fmt::format(
       "set terminal pngcairo size 1100,{} noenhanced font ',10'\n"
       "set output \"{}\"\nset datafile separator ','\nset grid\nset key outside right top\n"
       "set lmargin at screen 0.07\nset rmargin at screen 0.78\n"
       "set multiplot layout {},1{}\n",
       std::max(300, 260 * static_cast<int>(panels.size())), png_path, panels.size(),
-      title.empty() ? "" : fmt::format(" title \"{}\"", title));
+      title.empty() ? "" : fmt::format(" title \"{}\"", escape(title)));
   for (std::size_t k = 0; k < panels.size(); ++k) {
-    const auto& panel = panels[k];
-    std::vector<std::pair<int, std::string>> lines;
-    for (const auto& sig : panel.signals) {
-      bool whole = sig.find('[') == std::string::npos;
-      std::size_t before = lines.size();
-      for (std::size_t c = 1; c < cols.size(); ++c)
-        if (whole ? cols[c].rfind(sig + "[", 0) == 0 : cols[c] == sig)
-          lines.push_back({static_cast<int>(c) + 1, cols[c]});
-      if (lines.size() == before)
-        throw InputError(fmt::format("signal '{}' is not in log '{}'", sig, log_path));
-    }
-    std::string panel_title =
-        panel.title.empty() ? fmt::format("{}", fmt::join(panel.signals, ", ")) : panel.title;
-    script += fmt::format("set title \"{}\"\n", escape(panel_title));
+    const auto& lines = panels[k].lines;
+    script += fmt::format("set title \"{}\"\n", escape(panels[k].title));
+    script += fmt::format("set yrange [{}:{}]\n",
+                          std::isnan(panels[k].ymin) ? "*" : fmt::format("{}", panels[k].ymin),
+                          std::isnan(panels[k].ymax) ? "*" : fmt::format("{}", panels[k].ymax));
     script += k + 1 == panels.size() ? "set xlabel \"t [s]\"\n" : "unset xlabel\n";
     script += "plot ";
     for (std::size_t i = 0; i < lines.size(); ++i)
-      script += fmt::format("{}\"{}\" every ::1 using 1:{} with lines lw 1.5 title \"{}\"",
-                            i ? ", " : "", log_path, lines[i].first, lines[i].second);
+      script +=
+          fmt::format("{}\"{}\" every ::1 using 1:{} with lines lw 1.5 title \"{}\"", i ? ", " : "",
+                      escape(lines[i].log_path), lines[i].column, escape(lines[i].label));
     script += "\n";
   }
   script += "unset multiplot\n";
@@ -85,6 +97,59 @@ void plot_log(const std::string& log_path, const std::vector<PlotPanel>& panels,
                     rc, png_path));
   if (!std::filesystem::exists(png_path))
     throw RuntimeError(fmt::format("gnuplot wrote no figure to '{}'", png_path));
+}
+
+template <class Panel>
+std::string default_title(const Panel& panel) {
+  return panel.title.empty() ? fmt::format("{}", fmt::join(panel.signals, ", ")) : panel.title;
+}
+
+}  // namespace
+
+void plot_log(const std::string& log_path, const std::vector<PlotPanel>& panels,
+              const std::string& png_path, const std::string& title) {
+  if (panels.empty()) throw InputError("nothing to plot: give at least one signal");
+  auto cols = read_header(log_path);
+  std::vector<Drawn> drawn;
+  for (const auto& panel : panels) {
+    std::vector<Series> lines;
+    for (const auto& sig : panel.signals) {
+      auto found = columns_of(cols, sig);
+      if (found.empty())
+        throw InputError(fmt::format("signal '{}' is not in log '{}'", sig, log_path));
+      for (int c : found) lines.push_back({log_path, c, cols[c - 1]});
+    }
+    drawn.push_back({default_title(panel), std::move(lines)});
+  }
+  draw(drawn, png_path, title);
+}
+
+void plot_compare(const std::vector<std::pair<std::string, std::string>>& runs,
+                  const std::vector<ComparePanel>& panels, const std::string& png_path,
+                  const std::string& title) {
+  if (panels.empty()) throw InputError("nothing to plot: give at least one signal");
+  if (runs.empty()) throw InputError("nothing to compare: no run has a log");
+  std::vector<std::vector<std::string>> headers;
+  for (const auto& run : runs) headers.push_back(read_header(run.second));
+  std::vector<Drawn> drawn;
+  for (const auto& panel : panels) {
+    std::vector<Series> lines;
+    for (const auto& sig : panel.signals)
+      for (std::size_t r = 0; r < runs.size(); ++r) {
+        auto found = columns_of(headers[r], sig);
+        if (found.empty())
+          throw InputError(fmt::format("signal '{}' is not in log '{}'", sig, runs[r].second));
+        for (int c : found) {
+          // One signal of one element per panel: label by run; otherwise run and column.
+          const bool single = panel.signals.size() == 1 && found.size() == 1;
+          lines.push_back(
+              {runs[r].second, c,
+               single ? runs[r].first : fmt::format("{}: {}", runs[r].first, headers[r][c - 1])});
+        }
+      }
+    drawn.push_back({default_title(panel), std::move(lines), panel.ymin, panel.ymax});
+  }
+  draw(drawn, png_path, title);
 }
 
 }  // namespace aidrive

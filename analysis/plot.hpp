@@ -1,6 +1,7 @@
 // Figures from logs, drawn by gnuplot (PNG, one panel per signal group).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -13,5 +14,21 @@ namespace aidrive {
 /// Throws InputError for unknown signals, RuntimeError when gnuplot fails.
 void plot_log(const std::string& log_path, const std::vector<PlotPanel>& panels,
               const std::string& png_path, const std::string& title = {});
+
+/// A panel of a comparison figure; ymin/ymax fix its y range (NaN = automatic),
+/// so that one diverging run does not flatten the others.
+struct ComparePanel {
+  std::string title;
+  std::vector<std::string> signals;
+  double ymin = std::numeric_limits<double>::quiet_NaN();
+  double ymax = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Draws the same panels for several runs into one figure: every signal of a
+/// panel is drawn once per run, labelled with the run's name. `runs` holds
+/// (name, CSV log path) pairs. Throws like plot_log.
+void plot_compare(const std::vector<std::pair<std::string, std::string>>& runs,
+                  const std::vector<ComparePanel>& panels, const std::string& png_path,
+                  const std::string& title = {});
 
 }  // namespace aidrive

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -55,6 +57,50 @@ std::vector<Override> overrides(const YAML::Node& n, const std::string& file) {
   return out;
 }
 
+bool flag(const YAML::Node& n, const std::string& file, const std::string& what) {
+  try {
+    return n.as<bool>();
+  } catch (const YAML::Exception&) {
+    throw InputError(what + " must be true or false", at(n, file));
+  }
+}
+
+// `compare:` panels: {title, signals: [...], range: [lo, hi]} or a bare signal name.
+std::vector<ComparePanel> panels(const YAML::Node& n, const std::string& file) {
+  if (!n.IsSequence())
+    throw InputError("'compare' must be a list of panels {title, signals}", at(n, file));
+  std::vector<ComparePanel> out;
+  for (const auto& p : n) {
+    ComparePanel panel;
+    if (p.IsScalar()) {
+      panel.signals.push_back(p.Scalar());
+    } else {
+      if (!p.IsMap() || !p["signals"] || !p["signals"].IsSequence() || p["signals"].size() == 0)
+        throw InputError("a compare panel needs a non-empty list 'signals'", at(p, file));
+      if (p["title"]) panel.title = text(p["title"], file, "panel title");
+      for (const auto& sig : p["signals"]) panel.signals.push_back(text(sig, file, "signal"));
+      if (YAML::Node r = p["range"]) {
+        if (!r.IsSequence() || r.size() != 2)
+          throw InputError("a panel's range must be [low, high]", at(r, file));
+        panel.ymin = number(r[0], file, "range low");
+        panel.ymax = number(r[1], file, "range high");
+        if (!(panel.ymin < panel.ymax))
+          throw InputError("a panel's range must have low < high", at(r, file));
+      }
+      for (const auto& kv : p) {
+        const std::string key = kv.first.as<std::string>();
+        if (key != "title" && key != "signals" && key != "range")
+          throw InputError(fmt::format("unknown compare panel key '{}'; expected title, "
+                                       "signals or range",
+                                       key),
+                           at(kv.first, file));
+      }
+    }
+    out.push_back(std::move(panel));
+  }
+  return out;
+}
+
 const std::set<std::string>& metric_kinds() {
   static const std::set<std::string> k = {"rise_time",  "settling_time", "overshoot", "mean",
                                           "mean_error", "rms",           "peak",      "stable"};
@@ -87,12 +133,16 @@ Study load_study(const std::string& path) {
   s.logs_dir = root["logs"] ? text(root["logs"], path, "logs") : "runs/" + s.name;
   if (root["intro"]) s.intro = text(root["intro"], path, "intro");
   for (const auto& kv : root) {
-    static const std::set<std::string> keys = {"study", "title", "figures",  "report", "csv",
-                                               "logs",  "intro", "defaults", "runs",   "metrics"};
+    static const std::set<std::string> keys = {"study", "title",   "figures", "report",
+                                               "csv",   "logs",    "intro",   "defaults",
+                                               "runs",  "metrics", "compare", "run_figures"};
     if (!keys.count(kv.first.as<std::string>()))
       throw InputError(fmt::format("unknown study key '{}'", kv.first.as<std::string>()),
                        at(kv.first, path));
   }
+  bool run_figures = true;
+  if (YAML::Node f = root["run_figures"]) run_figures = flag(f, path, "run_figures");
+  if (YAML::Node c = root["compare"]) s.compare = panels(c, path);
   std::vector<Override> defaults;
   std::string default_diagram;
   if (YAML::Node d = root["defaults"]) {
@@ -113,6 +163,7 @@ Study load_study(const std::string& path) {
     if (spec.diagram.empty())
       throw InputError(fmt::format("run '{}' has no diagram", spec.name), spec.where);
     spec.group = r["group"] ? text(r["group"], path, "run group") : "";
+    spec.figure = r["figure"] ? flag(r["figure"], path, "run figure") : run_figures;
     spec.overrides = defaults;
     for (auto& o : overrides(r["set"], path)) spec.overrides.push_back(o);
     s.runs.push_back(std::move(spec));
@@ -208,7 +259,22 @@ std::string cell(const MetricSpec& m, const std::optional<double>& v) {
   return fmt::format("{:.3f}", *v);
 }
 
-void write_report(const Study& s, const std::vector<RunOutcome>& out) {
+// File name of a group's comparison figure: the study name and the group, slugged.
+std::string group_figure(const Study& s, const std::string& group) {
+  std::string slug;
+  for (char c : s.name + (group.empty() ? "" : "-" + group)) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c));
+    if (ok)
+      slug += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!slug.empty() && slug.back() != '-')
+      slug += '-';
+  }
+  while (!slug.empty() && slug.back() == '-') slug.pop_back();
+  return s.figures_dir + "/" + slug + ".png";
+}
+
+void write_report(const Study& s, const std::vector<RunOutcome>& out,
+                  const std::map<std::string, std::string>& group_figures) {
   if (!fs::path(s.report).parent_path().empty())
     fs::create_directories(fs::path(s.report).parent_path());
   std::ofstream md(s.report);
@@ -228,6 +294,9 @@ void write_report(const Study& s, const std::vector<RunOutcome>& out) {
   const fs::path report_dir = fs::path(s.report).parent_path();
   for (const auto& g : groups) {
     if (!g.empty()) md << "\n## " << g << "\n\n";
+    if (auto f = group_figures.find(g); f != group_figures.end())
+      md << "![" << (g.empty() ? s.name : g) << "]("
+         << fs::relative(f->second, report_dir.empty() ? "." : report_dir).string() << ")\n\n";
     md << "| run |";
     for (const auto& m : s.metrics) md << " " << m.name << " |";
     md << "\n|---|";
@@ -320,7 +389,7 @@ std::vector<RunOutcome> run_study(const Study& s, const Registry& registry,
         o.wall_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         for (const auto& m : s.metrics) o.values[m.name] = compute_metric(m, mem, o.ok);
-        if (opt.figures && !loaded[i].plot.empty() && !mem.t().empty()) {
+        if (opt.figures && r.figure && !loaded[i].plot.empty() && !mem.t().empty()) {
           o.figure = s.figures_dir + "/" + r.name + ".png";
           plot_log(dir + "/log.csv", loaded[i].plot, o.figure, r.name);
         }
@@ -342,7 +411,24 @@ std::vector<RunOutcome> run_study(const Study& s, const Registry& registry,
   for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (auto& th : pool) th.join();
   if (fatal) std::rethrow_exception(fatal);
-  write_report(s, out);
+  std::map<std::string, std::string> group_figures;
+  if (opt.figures && !s.compare.empty()) {
+    std::vector<std::string> groups;
+    for (const auto& o : out)
+      if (std::find(groups.begin(), groups.end(), o.group) == groups.end())
+        groups.push_back(o.group);
+    for (const auto& g : groups) {
+      std::vector<std::pair<std::string, std::string>> runs;
+      for (std::size_t i = 0; i < out.size(); ++i)
+        if (out[i].group == g && out[i].t_end > 0)
+          runs.emplace_back(out[i].name, s.logs_dir + "/" + out[i].name + "/log.csv");
+      if (runs.empty()) continue;
+      const std::string png = group_figure(s, g);
+      plot_compare(runs, s.compare, png, g.empty() ? s.title : g);
+      group_figures[g] = png;
+    }
+  }
+  write_report(s, out, group_figures);
   return out;
 }
 

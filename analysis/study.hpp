@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/plot.hpp"
 #include "engine/csv_log.hpp"
 #include "engine/loader.hpp"
 #include "engine/registry.hpp"
@@ -31,6 +32,7 @@ struct MetricSpec {
 struct RunSpec {
   std::string name, diagram, group;
   std::vector<Override> overrides;
+  bool figure = true;  ///< draw this run's own figure (its diagram's plot section)
   std::string where;
 };
 
@@ -39,6 +41,9 @@ struct Study {
   std::string figures_dir, report, csv, intro, logs_dir;
   std::vector<RunSpec> runs;
   std::vector<MetricSpec> metrics;
+  /// Panels drawn once per group, each signal overlaid for every run of the group
+  /// (`compare:` in the file); empty = no group figures.
+  std::vector<ComparePanel> compare;
 };
 
 struct RunOutcome {
@@ -60,7 +65,9 @@ struct StudyOptions {
 
 /// Reads a study file; paths inside are relative to the current directory.
 Study load_study(const std::string& path);
-/// Runs it; writes logs, figures (if options.figures), the Markdown report and the CSV.
+/// Runs it; writes logs, figures (if options.figures: each run's own unless its
+/// `figure` is false, and one per group when the study has `compare` panels),
+/// the Markdown report and the CSV.
 std::vector<RunOutcome> run_study(const Study& study, const Registry& registry,
                                   const StudyOptions& options);
 /// The value of one metric on one log (empty when undefined, e.g. never settles).

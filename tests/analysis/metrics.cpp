@@ -109,3 +109,44 @@ TEST_CASE("a study with a bad run or metric is rejected before running", "[analy
       aidrive::run_study(s, aidrive::test::all_blocks(), {}),
       Catch::Matchers::Contains("run 'a'") && Catch::Matchers::Contains("does not exist"));
 }
+
+TEST_CASE("a study's compare panels draw one figure per group; run figures can be switched off",
+          "[analysis][study]") {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "aidrive_compare_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string diagram = aidrive::test::source_path("examples/damped_oscillator.yaml");
+  std::ofstream(dir / "study.yaml")
+      << "study: cmp\nrun_figures: false\nfigures: " << (dir / "fig").string()
+      << "\nreport: " << (dir / "R.md").string() << "\nlogs: " << (dir / "logs").string()
+      << "\ndefaults: {diagram: " << diagram << ", set: [time.duration=3]}\n"
+      << "runs:\n"
+      << "  - {name: soft, set: [params.damping=0.4], group: Damping (fig. 1)}\n"
+      << "  - {name: hard, set: [params.damping=4], group: Damping (fig. 1)}\n"
+      << "  - {name: alone, group: other, figure: true}\n"
+      << "compare:\n"
+      << "  - {title: position, signals: [\"plant.out[0]\"], range: [-1, 2]}\n"
+      << "  - plant.out\n";
+  auto study = aidrive::load_study((dir / "study.yaml").string());
+  REQUIRE(study.compare.size() == 2);
+  CHECK(study.compare[0].ymin == -1);
+  CHECK_FALSE(study.runs[0].figure);
+  CHECK(study.runs[2].figure);
+  auto out = aidrive::run_study(study, aidrive::test::all_blocks(), {});
+  CHECK(out[0].figure.empty());
+  CHECK(out[1].figure.empty());
+  CHECK(fs::exists(out[2].figure));
+  const fs::path group_png = dir / "fig" / "cmp-damping-fig-1.png";
+  REQUIRE(fs::exists(group_png));
+  CHECK(fs::file_size(group_png) > 10000);
+  CHECK(fs::exists(dir / "fig" / "cmp-other.png"));
+  std::ifstream md(dir / "R.md");
+  std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  CHECK(text.find("![Damping (fig. 1)](fig/cmp-damping-fig-1.png)") != std::string::npos);
+
+  std::ofstream(dir / "bad.yaml") << "runs:\n  - {name: a, diagram: x.yaml}\ncompare:\n"
+                                  << "  - {signals: [a.b], range: [2, 1]}\n";
+  CHECK_THROWS_WITH(aidrive::load_study((dir / "bad.yaml").string()),
+                    Catch::Matchers::Contains("low < high"));
+}
