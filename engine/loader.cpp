@@ -199,6 +199,9 @@ struct Loader {
     if (depth > 8) fail(inc, file, "include nesting is too deep");
     std::string rel = string_of(inc, file, "include");
     fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(file).parent_path() / rel;
+    std::error_code ec;
+    if (fs::exists(p, ec) && !fs::is_regular_file(p, ec))
+      fail(inc, file, fmt::format("included file '{}' is not a regular file", p.string()));
     YAML::Node included;
     try {
       included = YAML::LoadFile(p.string());
@@ -207,6 +210,8 @@ struct Loader {
     } catch (const YAML::ParserException& e) {
       throw InputError(e.msg,
                        fmt::format("{}:{}:{}", p.string(), e.mark.line + 1, e.mark.column + 1));
+    } catch (const std::exception& e) {  // e.g. a read error of the stream
+      fail(inc, file, fmt::format("cannot read included file '{}': {}", p.string(), e.what()));
     }
     if (!included.IsMap())
       fail(inc, file,
@@ -399,8 +404,18 @@ struct Loader {
   }
 
   static void check_signal(const Diagram& d, const std::string& sig, const std::string& loc) {
-    std::string ref = sig.substr(0, sig.find('['));
+    const auto bracket = sig.find('[');
+    std::string ref = sig.substr(0, bracket);
     PortRef r = d.find_output(ref);
+    if (r.slot >= 0 && bracket != std::string::npos) {
+      // "block.port[i]": i in range, written as plain digits (as the simulator reads it).
+      const std::string index = sig.substr(bracket + 1, sig.size() - bracket - 2);
+      const int size = d.slots[r.slot].out_sizes[r.port];
+      if (sig.back() != ']' || index.empty() || index.size() > 9 ||
+          index.find_first_not_of("0123456789") != std::string::npos || std::stoi(index) >= size)
+        throw InputError(
+            fmt::format("log signal '{}': expected '{}[i]' with 0 <= i < {}", sig, ref, size), loc);
+    }
     if (r.slot < 0) {
       std::string hint;
       auto dot = ref.find('.');

@@ -82,6 +82,8 @@ struct Simulator::Impl {
 
   RunStats stats;
 
+  static constexpr double max_ticks = 4e18;  // below 2^63, with room for the next hit
+
   Impl(Diagram& diagram, SimOptions o) : d(diagram), opt(o) { prepare(); }
 
   ~Impl() {
@@ -141,6 +143,13 @@ struct Simulator::Impl {
     offsets.push_back(0.0);
     names.push_back("log");
     timebase = std::make_unique<TimeBase>(rates, offsets, names);
+    // The run's last tick must fit the integer time base (floor_ticks would overflow).
+    const double per_second = static_cast<double>(timebase->ticks_per_second());
+    if (!(opt.duration * per_second < max_ticks))
+      throw InputError(fmt::format(
+          "time.duration = {} s is too long for the exact time base of these rates (a tick "
+          "of 1/{} s): at most {:.4g} s",
+          opt.duration, timebase->ticks_per_second(), max_ticks / per_second));
     min_period = 1.0 / log_rate;
     for (std::size_t i = 0; i + 1 < rates.size(); ++i)
       min_period = std::min(min_period, 1.0 / rates[i]);
@@ -390,6 +399,9 @@ Simulator::Simulator(Diagram& diagram, SimOptions options)
         fmt::format("time.duration must be positive and finite, got {}", options.duration));
   if (options.solver == Solver::euler && !(options.step > 0))
     throw InputError(fmt::format("time.step must be positive, got {}", options.step));
+  if (options.solver == Solver::euler && !(options.duration / options.step < Impl::max_ticks))
+    throw InputError(fmt::format("time.step = {} s is too small for time.duration = {} s",
+                                 options.step, options.duration));
   impl_->rebuild_timebase(100.0);
 }
 
