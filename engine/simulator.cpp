@@ -1,6 +1,7 @@
 #include "engine/simulator.hpp"
 
 #include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -258,6 +259,44 @@ struct Simulator::Impl {
     }
   }
 
+  // Dense difference-quotient Jacobian, as CVODE's own (cvLsDenseDQJac) but
+  // with preallocated work space: CVODE's allocates a vector on every call.
+  int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, N_Vector tmp) {
+    double* yd = N_VGetArrayPointer(y);
+    const double* fyd = N_VGetArrayPointer(fy);
+    double* ft = N_VGetArrayPointer(tmp);
+    double h = 0;
+    CVodeGetErrWeights(cvode, ewt);
+    CVodeGetCurrentStep(cvode, &h);
+    const double* w = N_VGetArrayPointer(ewt);
+    const double uround = std::numeric_limits<double>::epsilon(), srur = std::sqrt(uround);
+    const double fnorm = N_VWrmsNorm(fy, ewt);
+    const double min_inc =
+        fnorm != 0 ? 1000 * std::abs(h) * uround * static_cast<double>(d.xc_total) * fnorm : 1.0;
+    for (int j = 0; j < d.xc_total; ++j) {
+      const double yj = yd[j];
+      const double inc = std::max(srur * std::abs(yj), min_inc / w[j]);
+      yd[j] += inc;
+      int flag = rhs(t, yd, ft);
+      yd[j] = yj;
+      if (flag != 0) return flag;
+      double* col = SM_COLUMN_D(J, j);
+      for (int i = 0; i < d.xc_total; ++i) col[i] = (ft[i] - fyd[i]) / inc;
+    }
+    return 0;
+  }
+
+  static int cvode_jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user,
+                            N_Vector tmp1, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      return self->jacobian(t, y, fy, J, tmp1);
+    } catch (...) {
+      self->rhs_error = std::current_exception();
+      return -1;
+    }
+  }
+
   static void cvode_error(int, const char* module, const char* function, char* msg, void* user) {
     static_cast<Impl*>(user)->solver_message = fmt::format("{} ({}): {}", function, module, msg);
   }
@@ -279,6 +318,7 @@ struct Simulator::Impl {
     jac = SUNDenseMatrix(d.xc_total, d.xc_total, sun);
     ls = SUNLinSol_Dense(nv, jac, sun);
     check_cvode(CVodeSetLinearSolver(cvode, ls, jac), 0.0);
+    check_cvode(CVodeSetJacFn(cvode, &Impl::cvode_jacobian), 0.0);
   }
 
   void check_cvode(int flag, double t) {

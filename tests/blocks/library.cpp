@@ -3,7 +3,7 @@
 #include <set>
 
 #include "blocks/generic/register.hpp"
-#include "tests/blocks/alloc_counter.hpp"
+#include "tests/support/alloc_counter.hpp"
 #include "tests/blocks/harness.hpp"
 
 using namespace aidrive;
