@@ -12,6 +12,7 @@ endif()
 option(AIDRIVE_WITH_ROS "Build the ROS 1 I/O block (plant/ros) when ROS is found" ON)
 option(AIDRIVE_TESTS "Build the tests" ON)
 option(AIDRIVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AIDRIVE_FUZZ "Build the libFuzzer target tests/fuzz (clang++ only; its own build dir)" OFF)
 
 # Every dependency is a Debian 12 package (see scripts/install-deps.sh).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -23,6 +24,13 @@ find_package(Threads REQUIRED)
 
 if(AIDRIVE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(AIDRIVE_FUZZ)
+  # Coverage instrumentation for libFuzzer plus ASan/UBSan on every library.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -39,4 +47,7 @@ if(AIDRIVE_TESTS)
   find_package(Catch2 2 REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(AIDRIVE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
