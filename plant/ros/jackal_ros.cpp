@@ -1,0 +1,252 @@
+#include "plant/ros/jackal_ros.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "engine/errors.hpp"
+#include "plant/ros/duration_histogram.hpp"
+#include "plant/ros/jackal_link.hpp"
+
+namespace aidrive {
+
+using ros_io::Clock;
+using ros_io::DriveMode;
+using ros_io::seconds;
+
+namespace {
+
+enum Out { kEncoders, kImu };
+constexpr int kSides = 2;  // [left, right], as Drive.msg's LEFT = 0, RIGHT = 1
+constexpr int kImuSize = 3;
+// After the last stop message: time for roscpp's I/O thread to write it out
+// before the publisher closes.
+constexpr double kLinger = 0.05;
+// Histograms: sensor age at the hits (10 us bins to 50 ms), hit -> publish (1 us to 10 ms).
+constexpr double kAgeBin = 1e-5, kAgeRange = 0.05, kComputeBin = 1e-6, kComputeRange = 0.01;
+
+std::string ms(double s) {
+  return fmt::format("{:.3f} ms", s * 1e3);
+}
+
+}  // namespace
+
+// The block's side of a run: the link and what the block measures.
+struct JackalRos::Link {
+  std::unique_ptr<ros_io::JackalLink> ros;
+  ros_io::JackalSample sample;
+  bool finished = false;
+  std::string stop_reason;
+  Clock::time_point wall_zero{}, hit_at{};
+  long hits = 0, late = 0, clamped = 0, not_finite = 0;
+  double max_lateness = 0.0;
+  ros_io::DurationHistogram age{kAgeBin, kAgeRange}, compute{kComputeBin, kComputeRange};
+};
+
+BlockDoc JackalRos::doc(const BlockDoc* sim) {
+  BlockDoc d{
+      "jackal_ros",
+      "The Jackal over ROS 1 (the robot or jackal_sim_node), with jackal_sim's ports: "
+      "/joint_states, /imu/data in, jackal_msgs/Drive on /cmd_drive out, at `rate` on the wall "
+      "clock; stops the robot on every stop",
+      {{"mode", "", "velocity (wheel speeds, rad/s) | pwm (duty in [-1, 1]): the Drive mode sent"},
+       {"rate", "500", "Hz: hits (latest sensors out, command published); the thesis' loop"},
+       {"namespace", "\"\"", "ROS namespace of the topics (empty: the node's, normally /)"},
+       {"joint_states_topic", "joint_states", "sensor_msgs/JointState, velocity in rad/s"},
+       {"imu_topic", "imu/data", "sensor_msgs/Imu: angular_velocity.z, linear_acceleration.x/y"},
+       {"cmd_topic", "cmd_drive", "jackal_msgs/Drive, published at `rate`"},
+       {"left_joints", "front_left_wheel rear_left_wheel", "joints averaged into w_L"},
+       {"right_joints", "front_right_wheel rear_right_wheel", "joints averaged into w_R"},
+       {"timeout", "0.2", "s without /joint_states or /imu/data that stops the run"},
+       {"connect_timeout", "5", "s to wait before t = 0 for both sensors and a command subscriber"},
+       {"master_timeout", "1", "s without an answer from the ROS master that stops the run"},
+       {"velocity_limit", "20.4", "rad/s, velocity mode: 2 m/s top speed / 0.098 m wheel radius"},
+       {"stop_hold", "0.1", "s of zero command (at `rate`) on every stop, then MODE_NONE"},
+       {"exclusive", "true", "refuse to run while another node publishes the command topic"}},
+      {{"command", "2",
+        "[left, right]: wheel speeds in rad/s (mode velocity) or PWM duty (mode pwm)"}},
+      {{"encoders", "2", "[w_L, w_R] rad/s, the latest /joint_states"},
+       {"imu", "3", "[gyro omega, acc_x, acc_y] rad/s, m/s^2, the latest /imu/data"}}};
+  if (sim) {
+    for (const auto& p : sim->params) {
+      const bool own = std::any_of(d.params.begin(), d.params.end(),
+                                   [&](const ParamDoc& q) { return q.name == p.name; });
+      if (!own)
+        d.params.push_back({p.name, "-", "(simulation only; ignored by jackal_ros) " + p.doc});
+    }
+  }
+  return d;
+}
+
+JackalRos::JackalRos(const Params& p)
+    : name_(p.block()),
+      rate_(p.number("rate", 500.0)),
+      timeout_(p.number("timeout", 0.2)),
+      connect_timeout_(p.number("connect_timeout", 5.0)),
+      master_timeout_(p.number("master_timeout", 1.0)),
+      stop_hold_(p.number("stop_hold", 0.1)),
+      exclusive_(p.boolean("exclusive", true)),
+      ns_(p.string("namespace", "")),
+      joint_states_topic_(p.string("joint_states_topic", "joint_states")),
+      imu_topic_(p.string("imu_topic", "imu/data")),
+      cmd_topic_(p.string("cmd_topic", "cmd_drive")),
+      left_joints_(
+          ros_io::split_names(p.string("left_joints", "front_left_wheel rear_left_wheel"))),
+      right_joints_(
+          ros_io::split_names(p.string("right_joints", "front_right_wheel rear_right_wheel"))) {
+  limits_.mode = ros_io::parse_drive_mode(p);
+  limits_.velocity_limit = p.number("velocity_limit", 20.4);
+  auto positive = [&](double v, const char* n) {
+    p.require(std::isfinite(v) && v > 0, n, "must be positive and finite");
+  };
+  positive(rate_, "rate");
+  positive(timeout_, "timeout");
+  positive(connect_timeout_, "connect_timeout");
+  positive(master_timeout_, "master_timeout");
+  positive(limits_.velocity_limit, "velocity_limit");
+  p.require(std::isfinite(stop_hold_) && stop_hold_ >= 0, "stop_hold", "must not be negative");
+  p.require(timeout_ * rate_ >= 1, "timeout", "must be at least one period (1 / rate)");
+  p.require(!left_joints_.empty(), "left_joints", "must name at least one joint");
+  p.require(!right_joints_.empty(), "right_joints", "must name at least one joint");
+  for (const auto& n : left_joints_)
+    p.require(std::find(right_joints_.begin(), right_joints_.end(), n) == right_joints_.end(),
+              "right_joints", "joint '" + n + "' is also in left_joints");
+  p.require(!joint_states_topic_.empty(), "joint_states_topic", "must not be empty");
+  p.require(!imu_topic_.empty(), "imu_topic", "must not be empty");
+  p.require(!cmd_topic_.empty(), "cmd_topic", "must not be empty");
+  set_sample_time(SampleTime::discrete(rate_));
+  add_input("command", kSides, "[left, right] wheel speeds (rad/s) or PWM duty");
+  add_output("encoders", kSides, "[w_L, w_R] rad/s from /joint_states");
+  add_output("imu", kImuSize, "[gyro omega, acc_x, acc_y] from /imu/data");
+}
+
+JackalRos::~JackalRos() {
+  if (link_ && !link_->finished) finish(false);
+}
+
+void JackalRos::start() {
+  link_ = std::make_unique<Link>();
+  ros_io::JackalTopics topics;
+  topics.ns = ns_;
+  topics.joint_states = joint_states_topic_;
+  topics.imu = imu_topic_;
+  topics.cmd = cmd_topic_;
+  topics.left_joints = left_joints_;
+  topics.right_joints = right_joints_;
+  topics.master_period = master_timeout_ / 4;
+  link_->ros = std::make_unique<ros_io::JackalLink>(topics);
+  // Before t = 0: both sensors, a command subscriber, and no other command publisher.
+  const std::string missing = link_->ros->wait_connected(connect_timeout_, exclusive_);
+  if (!missing.empty()) stop(missing);
+}
+
+void JackalRos::stop(const std::string& why) {
+  if (link_) link_->stop_reason = why;
+  throw RuntimeError(fmt::format("jackal_ros '{}': {}; stopping the robot", name_, why));
+}
+
+void JackalRos::output(const Context& c, std::span<Vector> y) {
+  Link& L = *link_;
+  const auto now = Clock::now();
+  L.hit_at = now;
+  if (L.hits++ == 0)
+    L.wall_zero =
+        now - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.t));
+  const double lateness = seconds(L.wall_zero, now) - c.t;
+  L.max_lateness = std::max(L.max_lateness, lateness);
+  if (lateness > 0.5 / rate_) ++L.late;
+
+  ros_io::JackalLink& ros = *L.ros;
+  ros_io::JackalSample& s = L.sample;
+  ros.sample(s);
+  if (!ros.ros_ok()) stop("the ROS node was shut down (rosnode kill?)");
+  if (exclusive_ && s.intruder)
+    stop(fmt::format("{} is also published by {}: two command sources", ros.cmd_topic(),
+                     ros.intruder()));
+  const double master_silent = seconds(s.master_ok, now);
+  if (master_silent > master_timeout_)
+    stop(fmt::format("the ROS master at {} has not answered for {:.3f} s", ros_io::master_uri(),
+                     master_silent));
+  const double js_age = seconds(s.joint_states_at, now), imu_age = seconds(s.imu_at, now);
+  if (js_age > timeout_)
+    stop(fmt::format("no {} for {:.3f} s (timeout {} s)", ros.joint_states_topic(), js_age,
+                     timeout_));
+  if (imu_age > timeout_)
+    stop(fmt::format("no {} for {:.3f} s (timeout {} s)", ros.imu_topic(), imu_age, timeout_));
+  y[kEncoders] << s.wheels[0], s.wheels[1];
+  y[kImu] << s.imu[0], s.imu[1], s.imu[2];
+  last_age_ = js_age;
+  L.age.add(js_age);
+}
+
+void JackalRos::publish(DriveMode mode, double left, double right) {
+  link_->ros->send(mode, left, right);
+}
+
+void JackalRos::update(const Context& c, VecMap xd_next) {
+  Link& L = *link_;
+  switch (ros_io::limit_command(limits_, c.u(0), sent_)) {
+    case ros_io::Limited::not_finite:
+      ++L.not_finite;
+      xd_next.setZero();
+      stop(fmt::format("the command at t = {} s is not finite (NaN or Inf); it was not sent", c.t));
+    case ros_io::Limited::clamped:
+      ++L.clamped;
+      break;
+    case ros_io::Limited::ok:
+      break;
+  }
+  publish(limits_.mode, sent_[0], sent_[1]);
+  xd_next = sent_;
+  L.compute.add(seconds(L.hit_at, Clock::now()));
+}
+
+void JackalRos::finish(bool normal) {
+  if (!link_ || link_->finished) return;
+  Link& L = *link_;
+  L.finished = true;
+  if (L.ros) {
+    // The zero command for stop_hold at `rate`, then MODE_NONE.
+    const auto period = std::chrono::duration<double>(1.0 / rate_);
+    const long n = std::max(1L, std::lround(stop_hold_ * rate_));
+    for (long i = 0; i < n; ++i) {
+      publish(limits_.mode, 0.0, 0.0);
+      if (i + 1 < n) std::this_thread::sleep_for(period);
+    }
+    publish(DriveMode::none, 0.0, 0.0);
+    std::this_thread::sleep_for(std::chrono::duration<double>(kLinger));
+  }
+  sent_.setZero();
+  if (L.ros) L.ros->stop();
+  if (!normal)
+    std::fprintf(stderr, "jackal_ros '%s': stopped (%s); sent the zero command and MODE_NONE\n",
+                 name_.c_str(), L.stop_reason.empty() ? "not a normal end" : L.stop_reason.c_str());
+}
+
+std::vector<std::string> JackalRos::report() const {
+  if (!link_ || !link_->ros) return {};
+  const Link& L = *link_;
+  const ros_io::JackalLink& ros = *L.ros;
+  const auto js = ros.joint_states_stats(), imu = ros.imu_stats();
+  return {fmt::format("{}: {} messages, max gap {}, {} rejected; {}: {} messages, max gap {}, {} "
+                      "rejected",
+                      ros.joint_states_topic(), js.count, ms(js.max_gap), js.rejected,
+                      ros.imu_topic(), imu.count, ms(imu.max_gap), imu.rejected),
+          fmt::format("{}: {} messages sent, mode {} ({} commands clamped, {} not finite and not "
+                      "sent)",
+                      ros.cmd_topic(), ros.sent(), ros_io::mode_name(limits_.mode), L.clamped,
+                      L.not_finite),
+          fmt::format(
+              "age of /joint_states at the hits: p50 {}, p99 {}, max {}; hit to publish: p50 "
+              "{}, p99 {}, max {}",
+              ms(L.age.percentile(0.5)), ms(L.age.percentile(0.99)), ms(L.age.max()),
+              ms(L.compute.percentile(0.5)), ms(L.compute.percentile(0.99)), ms(L.compute.max())),
+          fmt::format("timing: {} hits at {} Hz, {} later than half a period, max lateness {}",
+                      L.hits, rate_, L.late, ms(L.max_lateness))};
+}
+
+}  // namespace aidrive

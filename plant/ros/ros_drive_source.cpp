@@ -1,0 +1,119 @@
+#include "plant/ros/ros_drive_source.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "blocks/generic/common.hpp"
+#include "plant/ros/drive_listener.hpp"
+
+namespace aidrive {
+
+using ros_io::Clock;
+using ros_io::DriveMode;
+
+struct RosDriveSource::Link {
+  std::unique_ptr<ros_io::DriveListener> listener;
+  ros_io::DriveSample sample;
+  long timeouts = 0, wrong_mode = 0, none = 0, not_finite = 0, clamped = 0;
+  signed char first_wrong_mode = 0;
+  bool timed_out = true;
+  Vector raw = Vector::Zero(2);
+};
+
+BlockDoc RosDriveSource::doc() {
+  return {"ros_drive_source",
+          "The latest jackal_msgs/Drive on /cmd_drive as [left, right], at `rate` on the wall "
+          "clock (jackal_sim_node's MCU side); zero on another mode, MODE_NONE or a timeout",
+          {{"mode", "", "velocity | pwm: the Drive mode accepted (others give zero)"},
+           {"rate", "1000", "Hz"},
+           {"namespace", "\"\"", "ROS namespace of the topic"},
+           {"topic", "cmd_drive", "jackal_msgs/Drive"},
+           {"timeout", "0.5", "s without a message after which the command is zero"}},
+          {},
+          {{"command", "2", "[left, right] rad/s (velocity) or PWM duty in [-1, 1] (pwm)"}}};
+}
+
+RosDriveSource::RosDriveSource(const Params& p)
+    : timeout_(p.number("timeout", 0.5)),
+      ns_(p.string("namespace", "")),
+      topic_(p.string("topic", "cmd_drive")) {
+  limits_.mode = ros_io::parse_drive_mode(p);
+  limits_.velocity_limit = std::numeric_limits<double>::infinity();
+  p.require(std::isfinite(timeout_) && timeout_ > 0, "timeout", "must be positive");
+  p.require(!topic_.empty(), "topic", "must not be empty");
+  set_sample_time(SampleTime::discrete(p.has("rate") ? sample_rate(p) : 1000.0));
+  add_output("command", 2, "[left, right] from the latest /cmd_drive");
+}
+
+RosDriveSource::~RosDriveSource() = default;
+
+void RosDriveSource::start() {
+  ros_io::ensure_node();
+  link_ = std::make_unique<Link>();
+  link_->listener = std::make_unique<ros_io::DriveListener>(ns_, topic_);
+}
+
+void RosDriveSource::output(const Context& c, std::span<Vector> y) {
+  (void)c;
+  Link& L = *link_;
+  L.listener->sample(L.sample);
+  const ros_io::DriveSample& s = L.sample;
+  const bool fresh = s.received > 0 && ros_io::seconds(s.at, Clock::now()) <= timeout_;
+  if (!fresh && !L.timed_out) ++L.timeouts;
+  L.timed_out = !fresh;
+  y[0].setZero();
+  if (!fresh) return;
+  const auto mode = static_cast<DriveMode>(s.mode);
+  if (mode == DriveMode::none) {
+    ++L.none;
+    return;
+  }
+  if (mode != limits_.mode) {
+    if (L.wrong_mode++ == 0) {
+      L.first_wrong_mode = s.mode;
+      std::fprintf(stderr,
+                   "ros_drive_source: REFUSING Drive messages in mode %d: this node accepts mode "
+                   "%s only (restart it with the matching --mode); the command stays zero\n",
+                   static_cast<int>(s.mode), ros_io::mode_name(limits_.mode));
+    }
+    return;
+  }
+  L.raw << s.drivers[0], s.drivers[1];
+  switch (ros_io::limit_command(limits_, L.raw, y[0])) {
+    case ros_io::Limited::not_finite:
+      ++L.not_finite;
+      break;
+    case ros_io::Limited::clamped:
+      ++L.clamped;
+      break;
+    case ros_io::Limited::ok:
+      break;
+  }
+}
+
+void RosDriveSource::finish(bool normal) {
+  (void)normal;
+  if (link_ && link_->listener) link_->listener->stop();
+}
+
+std::vector<std::string> RosDriveSource::report() const {
+  if (!link_ || !link_->listener) return {};
+  const Link& L = *link_;
+  std::vector<std::string> lines{
+      fmt::format("{}: {} messages; accepted mode {}; {} timeouts (> {} s without a message), "
+                  "{} samples of MODE_NONE, {} clamped, {} not finite",
+                  L.listener->topic(), L.sample.received, ros_io::mode_name(limits_.mode),
+                  L.timeouts, timeout_, L.none, L.clamped, L.not_finite)};
+  if (L.wrong_mode > 0)
+    lines.push_back(fmt::format(
+        "{} samples REFUSED: message mode {} is not the mode this node was started with ({}); "
+        "restart it with --mode {}",
+        L.wrong_mode, static_cast<int>(L.first_wrong_mode), ros_io::mode_name(limits_.mode),
+        L.first_wrong_mode == 1 ? "pwm" : "velocity"));
+  return lines;
+}
+
+}  // namespace aidrive
