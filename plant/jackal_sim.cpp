@@ -158,7 +158,8 @@ Built make_jackal_sim(const Params& p) {
   const double pwm_limit = p.number("pwm_limit");
   p.require(pwm_limit > 0 && pwm_limit <= 1, "pwm_limit", "must be a PWM duty in (0, 1]");
   const bool on_box = p.boolean("on_box");
-  p.integer("seed");  // validated here, used by the sensors
+  p.integer("seed");  // integers, checked here under the names the user wrote
+  p.integer("encoder_latency");
 
   const double gear = p.number("gear_ratio");
   const double half_base = p.number("wheelbase") / 2, half_track = p.number("track") / 2;

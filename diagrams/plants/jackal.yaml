@@ -31,7 +31,8 @@ wheel_inertia: 0.0024        # kg m^2 [urdf]: wheel iyy (spin axis), mass 0.477 
 transmission_stiffness: 30   # N m/rad [chosen]: gearbox, shafts, front-rear link and tyre carcass
                              #   twist; torsional mode ~14 Hz on the box. Soft enough for the
                              #   stick-slip of slow pivots that the thesis saw on the ground (ch. 7.3)
-transmission_damping: 0.3    # N m s/rad [chosen]: damping ratio ~0.45 of the torsional mode on the box
+transmission_damping: 0.6    # N m s/rad [chosen]: damping ratio ~0.9 of the torsional mode on the box,
+                             #   ~0.2 with the chassis on the ground (the robot rocks a little on stops)
 drivetrain_viscous: 0.02     # N m s/rad [chosen]: gearbox and bearing viscous losses
 drivetrain_coulomb: 0.4      # N m [chosen]: gearbox breakaway, ~1 % of the stall torque
 drivetrain_coulomb_speed: 0.05  # rad/s [chosen]: tanh smoothing; Jacobian tau_c/(J w_c) ~ 360/s

@@ -1,0 +1,264 @@
+// Unit tests of the plant blocks, called directly (no diagram, no solver).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "engine/errors.hpp"
+#include "plant/dc_motor.hpp"
+#include "plant/diff_drive.hpp"
+#include "plant/drivetrain.hpp"
+#include "plant/encoder.hpp"
+#include "plant/imu.hpp"
+#include "plant/mcu_pid.hpp"
+#include "plant/planar_chassis.hpp"
+#include "plant/wheel_contact.hpp"
+#include "tests/plant/harness.hpp"
+
+using namespace aidrive;
+using namespace aidrive::test;
+using Catch::Matchers::Contains;
+
+namespace {
+
+Params motor_params() {
+  return params("dc_motor", {{"battery_voltage", num(24)},
+                             {"resistance", num(0.5)},
+                             {"inductance", num(1e-3)},
+                             {"torque_constant", num(0.05)},
+                             {"gear_ratio", num(20)}});
+}
+
+Params contact_params(bool on_box = false) {
+  Eigen::MatrixXd positions(2, 2);
+  positions << 0.1, 0.2, -0.1, -0.2;
+  return params("wheel_contact", {{"wheel_positions", Value::matrix(positions)},
+                                  {"wheel_sides", vec({0, 1})},
+                                  {"wheel_radius", num(0.1)},
+                                  {"normal_load", num(40)},
+                                  {"mu_kinetic", vec({0.5, 0.6})},
+                                  {"mu_static", vec({0.7, 0.8})},
+                                  {"stribeck_velocity", num(0.01)},
+                                  {"stribeck_exponent", num(2)},
+                                  {"bristle_stiffness", vec({1e5, 2e5})},
+                                  {"bristle_damping", vec({100, 100})},
+                                  {"damping_velocity", num(0.05)},
+                                  {"on_box", Value::boolean(on_box)}});
+}
+
+}  // namespace
+
+TEST_CASE("dc_motor: armature circuit with back-EMF, clamped PWM and torque through the gearbox",
+          "[plant]") {
+  BlockHarness m(std::make_unique<DcMotor>(motor_params()), {2, 2});
+  REQUIRE(m.xc.size() == 2);
+  m.inputs[0] << 0.5, 2.0;  // the second duty is beyond full voltage
+  m.inputs[1] << 0.0, 1.0;  // wheel speeds
+  m.xc << 3.0, -1.0;
+  const Vector& di = m.derivatives();
+  const double kN = 0.05 * 20;
+  CHECK(di[0] == Approx((0.5 * 24 - 0.5 * 3.0 - kN * 0.0) / 1e-3));
+  CHECK(di[1] == Approx((1.0 * 24 - 0.5 * -1.0 - kN * 1.0) / 1e-3));  // duty clamped to 1
+  m.output();
+  CHECK(m.outputs[0][0] == Approx(kN * 3.0));
+  CHECK(m.outputs[1][1] == Approx(-1.0));
+  CHECK(m.outputs[2][0] == Approx(0.5 * 1e-3 * (9.0 + 1.0)));
+  CHECK_FALSE(m.block->feedthrough(0, 0));
+}
+
+TEST_CASE("dc_motor: rejects non-physical constants", "[plant]") {
+  Params p = motor_params();
+  p.set("resistance", num(-0.5));
+  CHECK_THROWS_WITH(DcMotor(p), Contains("resistance") && Contains("positive"));
+}
+
+TEST_CASE("drivetrain: the shaft twist transmits torque between rotor side and wheels", "[plant]") {
+  Params p = params("drivetrain", {{"motor_inertia", num(0.02)},
+                                   {"wheel_inertia", num(0.005)},
+                                   {"stiffness", num(30)},
+                                   {"damping", num(0.3)},
+                                   {"viscous", num(0.02)},
+                                   {"coulomb", num(0.4)},
+                                   {"coulomb_speed", num(0.05)}});
+  BlockHarness d(std::make_unique<Drivetrain>(p), {1, 1});
+  REQUIRE(d.xc.size() == 4);  // w_1, w_2, phi, theta
+  d.inputs[0] << 2.0;         // motor torque
+  d.inputs[1] << 0.5;         // ground load
+  d.xc << 1.0, 0.8, 0.01, 3.0;
+  const Vector& dx = d.derivatives();
+  const double shaft = 30 * 0.01 + 0.3 * (1.0 - 0.8);
+  CHECK(dx[0] == Approx((2.0 - 0.02 * 1.0 - 0.4 * std::tanh(1.0 / 0.05) - shaft) / 0.02));
+  CHECK(dx[1] == Approx((shaft - 0.5) / 0.005));
+  CHECK(dx[2] == Approx(0.2));
+  CHECK(dx[3] == Approx(0.8));
+  d.output();
+  CHECK(d.outputs[0][0] == 1.0);         // motor side speed
+  CHECK(d.outputs[1][0] == 3.0 + 0.01);  // motor side angle = theta + phi
+  CHECK(d.outputs[2][0] == 0.8);         // wheel speed
+  CHECK(d.outputs[4][0] == Approx(0.5 * (0.02 * 1.0 + 0.005 * 0.64 + 30 * 1e-4)));
+}
+
+TEST_CASE("wheel_contact: steady sliding lies on the friction ellipse and opposes the slip",
+          "[plant]") {
+  BlockHarness c(std::make_unique<WheelContact>(contact_params()), {2, 3});
+  // Wheel 0 (left, at x = 0.1, y = 0.2) spins at 5 rad/s while the body moves forward at 0.2 m/s
+  // and sideways at 0.1 m/s: slip s = (0.2 - 0.1 * 5, 0.1) = (-0.3, 0.1), far above v_s.
+  c.inputs[0] << 5.0, 2.0;
+  c.inputs[1] << 0.2, 0.1, 0.0;
+  const Eigen::Vector2d s(-0.3, 0.1), mu(0.5, 0.6);  // kinetic: exp(-(|s|/v_s)^2) ~ 0
+  const double ms = mu.cwiseProduct(s).norm(), N = 40;
+  const Eigen::Vector2d sigma0(1e5, 2e5);
+  // Put the bristles of wheel 0 at their steady state z_j = N mu_j^2 s_j / (sigma0_j |M s|).
+  for (int j = 0; j < 2; ++j) c.xc[j] = N * mu[j] * mu[j] * s[j] / (sigma0[j] * ms);
+  const Vector& dz = c.derivatives();
+  CHECK(dz[0] == Approx(0).margin(1e-9));
+  CHECK(dz[1] == Approx(0).margin(1e-9));
+  // Wheel 1's bristles are relaxed and its slip is (0.2 - 0.2, 0.1): they deflect along it.
+  CHECK(dz[2] == Approx(0.0).margin(1e-12));
+  CHECK(dz[3] == Approx(0.1));
+  c.output();
+  const Eigen::Vector2d f(-N * mu[0] * mu[0] * s[0] / ms, -N * mu[1] * mu[1] * s[1] / ms);
+  CHECK(std::pow(f[0] / mu[0], 2) + std::pow(f[1] / mu[1], 2) == Approx(N * N));  // on the ellipse
+  CHECK(f.dot(s) < 0);                                                            // dissipates
+  // Wheel 1 (at x = -0.1, y = -0.2) adds only its bristle damping sigma1 exp(-(|s|/v_d)^2) z'.
+  const double f1y = -100 * std::exp(-std::pow(0.1 / 0.05, 2)) * 0.1;
+  const Vector& wrench = c.outputs[0];
+  CHECK(wrench[0] == Approx(f[0]));
+  CHECK(wrench[1] == Approx(f[1] + f1y));
+  CHECK(wrench[2] == Approx(0.1 * f[1] - 0.2 * f[0] - 0.1 * f1y));  // M = x F_y - y F_x
+  CHECK(c.outputs[1][0] == Approx(0.1 * f[0]));                     // load r F_x on the left side
+  CHECK(c.outputs[1][1] == Approx(0.0).margin(1e-12));
+}
+
+TEST_CASE("wheel_contact: near zero slip the bristles hold up to the static friction", "[plant]") {
+  BlockHarness c(std::make_unique<WheelContact>(contact_params()), {2, 3});
+  // Pure longitudinal creep of 1e-5 m/s: the steady bristle force is mu_s N, not mu_k N.
+  c.inputs[0] << -1e-4, 0.0;
+  const double s = 1e-5, N = 40, mu_s = 0.7;
+  c.xc[0] = N * mu_s * mu_s * s / (1e5 * mu_s * s);
+  CHECK(c.derivatives()[0] == Approx(0).margin(1e-9));
+  c.output();
+  CHECK(-c.outputs[0][0] == Approx(mu_s * N).epsilon(1e-3));
+}
+
+TEST_CASE("wheel_contact: on the box there is no ground force", "[plant]") {
+  BlockHarness c(std::make_unique<WheelContact>(contact_params(true)), {2, 3});
+  c.inputs[0] << 5.0, -5.0;
+  c.inputs[1] << 0.0, 0.0, 0.0;
+  c.output();
+  CHECK(c.outputs[0].isZero());
+  CHECK(c.outputs[1].isZero());
+  CHECK(c.derivatives().isZero());
+}
+
+TEST_CASE("wheel_contact: bad friction parameters are rejected", "[plant]") {
+  Params p = contact_params();
+  p.set("mu_static", vec({0.4, 0.8}));
+  CHECK_THROWS_WITH(WheelContact(p), Contains("mu_static") && Contains("at least mu_kinetic"));
+  p = contact_params();
+  p.set("bristle_damping", vec({1e5, 100}));
+  CHECK_THROWS_WITH(WheelContact(p), Contains("bristle_damping") && Contains("passive"));
+}
+
+TEST_CASE("planar_chassis: body-frame twist moves the pose in the world frame", "[plant]") {
+  BlockHarness ch(std::make_unique<PlanarChassis>(
+                      params("planar_chassis", {{"mass", num(10)}, {"yaw_inertia", num(0.5)}})),
+                  {3});
+  ch.xc << 1.0, 2.0, std::numbers::pi / 2, 1.0, 0.0, 0.5;  // heading +y, driving forward, turning
+  ch.inputs[0] << 2.0, 1.0, 0.25;
+  const Vector& dx = ch.derivatives();
+  CHECK(dx[0] == Approx(0).margin(1e-12));
+  CHECK(dx[1] == Approx(1.0));
+  CHECK(dx[2] == Approx(0.5));
+  CHECK(dx[3] == Approx(2.0 / 10 + 0.5 * 0.0));
+  CHECK(dx[4] == Approx(1.0 / 10 - 0.5 * 1.0));  // centripetal term of the rotating frame
+  CHECK(dx[5] == Approx(0.25 / 0.5));
+  ch.output();
+  CHECK(ch.outputs[2][0] == Approx(0.5 * 10 * 1.0 + 0.5 * 0.5 * 0.25));
+}
+
+TEST_CASE("mcu_pid: saturates, and its integral does not wind up while saturated", "[plant]") {
+  BlockHarness pid(
+      std::make_unique<McuPid>(
+          params("mcu_pid",
+                 {{"rate", num(1000)}, {"kp", num(0.2)}, {"ki", num(10)}, {"limit", num(0.8)}})),
+      {2, 2});
+  pid.inputs[0] << 10.0, 0.5;  // setpoints
+  pid.inputs[1] << 0.0, 0.0;   // measured
+  for (int k = 0; k < 100; ++k) pid.hit(k * 1e-3);
+  CHECK(pid.outputs[0][0] == Approx(0.8));        // saturated
+  CHECK(pid.xd[0] == Approx(0.0).margin(1e-12));  // integral frozen: kp e alone saturates
+  CHECK(pid.xd[1] == Approx(100 * 0.5 * 1e-3));   // the unsaturated channel integrates
+  CHECK(pid.outputs[0][1] == Approx(0.2 * 0.5 + 10 * 99 * 0.5 * 1e-3));
+  // When the error changes sign the integral is allowed to unwind.
+  pid.inputs[1] << 20.0, 0.5;
+  pid.hit(0.1);
+  CHECK(pid.outputs[0][0] == Approx(-0.8));
+  CHECK(pid.xd[1] == Approx(100 * 0.5 * 1e-3));
+}
+
+TEST_CASE("mcu_pid: the saturation must be a PWM duty", "[plant]") {
+  CHECK_THROWS_WITH(
+      McuPid(params("mcu_pid",
+                    {{"rate", num(1000)}, {"kp", num(0.2)}, {"ki", num(10)}, {"limit", num(1.5)}})),
+      Contains("limit") && Contains("(0, 1]"));
+}
+
+TEST_CASE("diff_drive: the thesis' circle command maps to DESIGN.md's wheel speeds", "[plant]") {
+  BlockHarness k(std::make_unique<DiffDrive>(params(
+                     "diff_drive", {{"wheel_radius", num(0.098)}, {"separation", num(0.5621)}})),
+                 {2});
+  k.inputs[0] << 0.2, 0.4;
+  k.output();
+  CHECK(k.outputs[0][0] == Approx(0.894).epsilon(1e-3));
+  CHECK(k.outputs[0][1] == Approx(3.188).epsilon(1e-3));
+}
+
+TEST_CASE("encoder: latency delays whole samples and counts quantize the speed", "[plant]") {
+  BlockHarness e(
+      std::make_unique<Encoder>(params("encoder", {{"rate", num(20)}, {"latency", num(2)}})),
+      {1, 1});
+  REQUIRE(e.block->sample_time().is_discrete());
+  CHECK(e.block->sample_time().rate == 20);
+  CHECK_FALSE(e.block->feedthrough(0, 1));
+  std::vector<double> seen;
+  for (int k = 0; k < 5; ++k) {
+    e.inputs[1] << 1.0 + k;
+    e.hit(k / 20.0);
+    seen.push_back(e.outputs[0][0]);
+  }
+  CHECK(seen == std::vector<double>{0, 0, 1, 2, 3});
+
+  const double cpr = 1152;
+  BlockHarness q(std::make_unique<Encoder>(
+                     params("encoder", {{"rate", num(20)}, {"counts_per_rev", num(cpr)}})),
+                 {1, 1});
+  const double step = 2 * std::numbers::pi / cpr * 20;  // one count per period, rad/s
+  q.inputs[0] << 0.0;
+  q.hit(0.0);
+  q.inputs[0] << 0.1234;  // angle after one period
+  q.hit(0.05);
+  const double reading = q.outputs[0][0];
+  CHECK(reading / step == Approx(std::round(reading / step)));
+  CHECK(std::abs(reading - 0.1234 * 20) < step);
+}
+
+TEST_CASE("imu: adds its bias, and its noise repeats with the seed", "[plant]") {
+  auto make = [](int seed) {
+    return std::make_unique<Imu>(params("imu", {{"rate", num(70)},
+                                                {"gyro_noise", num(0.01)},
+                                                {"gyro_bias", num(0.5)},
+                                                {"accel_bias", vec({0.1, -0.2})},
+                                                {"seed", num(seed)}}));
+  };
+  BlockHarness a(make(7), {3, 2}), b(make(7), {3, 2}), c(make(8), {3, 2});
+  for (auto* h : {&a, &b, &c}) {
+    h->inputs[0] << 0.0, 0.0, 1.0;
+    h->inputs[1] << 2.0, 3.0;
+    h->output();
+  }
+  CHECK(a.outputs[0] == b.outputs[0]);
+  CHECK(a.outputs[0][0] != c.outputs[0][0]);
+  CHECK(std::abs(a.outputs[0][0] - 1.5) < 0.1);
+  CHECK(a.outputs[0][1] == Approx(2.1));  // no accelerometer noise configured
+  CHECK(a.outputs[0][2] == Approx(2.8));
+}
