@@ -179,7 +179,16 @@ Study load_study(const std::string& path) {
         throw InputError(fmt::format("unknown metric kind '{}'; expected one of {}", spec.kind,
                                      fmt::join(metric_kinds(), ", ")),
                          at(m["kind"], path));
-      if (spec.kind != "stable") spec.signal = text(m["signal"], path, "metric signal");
+      if (spec.kind != "stable") {
+        const YAML::Node sig = m["signal"];
+        if (sig && sig.IsSequence() && sig.size() > 0) {
+          spec.signal = text(sig[0], path, "metric signal");
+          for (std::size_t k = 1; k < sig.size(); ++k)
+            spec.alternatives.push_back(text(sig[k], path, "metric signal"));
+        } else {
+          spec.signal = text(sig, path, "metric signal (a signal or a list of alternatives)");
+        }
+      }
       if (m["target"]) spec.target = text(m["target"], path, "metric target");
       if (m["from"]) spec.from = number(m["from"], path, "metric from");
       if (m["band"]) spec.band = number(m["band"], path, "metric band");
@@ -206,12 +215,18 @@ std::optional<double> compute_metric(const MetricSpec& m, const MemoryLog& log, 
   }
   if (t.empty()) return std::nullopt;
   const std::vector<double>* y = nullptr;
-  try {
-    y = &log.column(m.signal);
-  } catch (const std::out_of_range&) {
+  for (std::size_t k = 0; !y && k <= m.alternatives.size(); ++k) {
+    try {
+      y = &log.column(k == 0 ? m.signal : m.alternatives[k - 1]);
+    } catch (const std::out_of_range&) {
+    }
+  }
+  if (!y) {
+    std::string names = m.signal;
+    for (const auto& a : m.alternatives) names += "' or '" + a;
     throw InputError(fmt::format("metric '{}': signal '{}' is not logged (log it in the diagram's "
                                  "log.signals)",
-                                 m.name, m.signal),
+                                 m.name, names),
                      m.where);
   }
   const double t_end = t.back();

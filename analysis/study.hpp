@@ -20,7 +20,10 @@ struct MetricSpec {
   std::string name;  ///< column title
   std::string
       kind;  ///< rise_time | settling_time | overshoot | mean | mean_error | rms | peak | stable
-  std::string signal;            ///< "block.port[i]"
+  std::string signal;  ///< "block.port[i]"
+  /// Further signals tried in order when `signal` is not logged (a list in the file),
+  /// so one column can compare diagrams whose blocks are named differently.
+  std::vector<std::string> alternatives;
   std::string target = "final";  ///< "final" (mean of the last 0.5 s), a number, or a signal
   double from = 0;               ///< step time (s) for step-response metrics
   double band = 0.02;            ///< settling band

@@ -150,3 +150,19 @@ TEST_CASE("a study's compare panels draw one figure per group; run figures can b
   CHECK_THROWS_WITH(aidrive::load_study((dir / "bad.yaml").string()),
                     Catch::Matchers::Contains("low < high"));
 }
+
+TEST_CASE("a metric's signal may list alternatives; the first logged one is used",
+          "[analysis][study]") {
+  aidrive::MemoryLog log;
+  log.header({"b.out[0]"});
+  for (int k = 0; k <= 10; ++k) log.row(0.1 * k, {2.0});
+  aidrive::MetricSpec m;
+  m.name = "level";
+  m.kind = "mean";
+  m.signal = "a.out[0]";
+  m.alternatives = {"b.out[0]"};
+  CHECK(*aidrive::compute_metric(m, log, true) == Approx(2.0));
+  m.alternatives = {"c.out[0]"};
+  CHECK_THROWS_WITH(aidrive::compute_metric(m, log, true),
+                    Catch::Matchers::Contains("'a.out[0]' or 'c.out[0]' is not logged"));
+}
