@@ -79,13 +79,13 @@ target_link_libraries(aidrive_ros_link PUBLIC fmt::fmt ${roscpp_LIBRARIES}
 
 # --- the block library (C++20, no ROS header) ----------------------------------------
 add_library(aidrive_ros
-  register.cpp drive_command.cpp duration_histogram.cpp jackal_ros.cpp ros_drive_source.cpp
+  register.cpp drive_command.cpp duration_histogram.cpp local_ros.cpp jackal_ros.cpp ros_drive_source.cpp
   ros_joint_states_sink.cpp ros_imu_sink.cpp)
 target_compile_options(aidrive_ros PRIVATE ${AIDRIVE_WARNINGS})
 target_link_libraries(aidrive_ros PUBLIC aidrive_engine aidrive_generic aidrive_plant
                       aidrive_ros_link)
-# For test_ros (tests/ros): where the node and the build-tree ROS packages are.
-target_compile_definitions(aidrive_ros INTERFACE
+# For test_ros and the benchmark: where the node and the build-tree ROS packages are.
+target_compile_definitions(aidrive_ros PUBLIC
   AIDRIVE_JACKAL_SIM_NODE="$<TARGET_FILE:jackal_sim_node>"
   AIDRIVE_ROS_PACKAGES="${PROJECT_BINARY_DIR}/ros")
 
@@ -122,6 +122,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_ros_latency.cpp)
   add_executable(bench_ros_latency bench_ros_latency.cpp)
   target_compile_options(bench_ros_latency PRIVATE ${AIDRIVE_WARNINGS})
   target_link_libraries(bench_ros_latency PRIVATE aidrive_ros)
+  target_compile_definitions(bench_ros_latency PRIVATE
+    AIDRIVE_CLI_PATH="$<TARGET_FILE:aidrive>"
+    AIDRIVE_BENCH_DIAGRAM="${CMAKE_CURRENT_SOURCE_DIR}/config/bench_latency.yaml")
 endif()
 
 # test_ros (tests/CMakeLists.txt, defined later) starts jackal_sim_node: build it first.

@@ -58,6 +58,7 @@ struct JackalLink::Impl {
   mutable std::mutex m;  // guards the fields below
   std::condition_variable arrived, wake;
   double wheels[kSides] = {0.0, 0.0}, imu[kImuSize] = {0.0, 0.0, 0.0};
+  double joint_states_stamp = 0.0;
   Stream joint_states, imu_data;
   Clock::time_point master_ok = Clock::now();
   bool master_checked = false;
@@ -85,6 +86,7 @@ struct JackalLink::Impl {
       return;
     }
     for (int s = 0; s < kSides; ++s) wheels[s] = sum[s] / static_cast<double>(found[s]);
+    joint_states_stamp = js->header.stamp.toSec();
     joint_states.arrived(now);
     arrived.notify_all();
   }
@@ -187,6 +189,7 @@ void JackalLink::sample(JackalSample& s) const {
   std::copy(I.wheels, I.wheels + kSides, s.wheels);
   std::copy(I.imu, I.imu + kImuSize, s.imu);
   s.joint_states_at = I.joint_states.last;
+  s.joint_states_stamp = I.joint_states_stamp;
   s.imu_at = I.imu_data.last;
   s.master_ok = I.master_ok;
   s.intruder = !I.intruder.empty();

@@ -25,7 +25,8 @@ struct JackalSample {
   double wheels[2] = {0.0, 0.0};    ///< [w_L, w_R] rad/s
   double imu[3] = {0.0, 0.0, 0.0};  ///< [gyro z, acc x, acc y]
   Clock::time_point joint_states_at{}, imu_at{}, master_ok{};
-  bool intruder = false;  ///< another node publishes the command topic
+  double joint_states_stamp = 0.0;  ///< header.stamp of the latest /joint_states, s (ROS time)
+  bool intruder = false;            ///< another node publishes the command topic
 };
 
 struct StreamStats {

@@ -45,7 +45,19 @@ struct JackalRos::Link {
   long hits = 0, late = 0, clamped = 0, not_finite = 0;
   double max_lateness = 0.0;
   ros_io::DurationHistogram age{kAgeBin, kAgeRange}, compute{kComputeBin, kComputeRange};
+  std::FILE* timing = nullptr;
+  std::vector<char> timing_buffer;
+
+  ~Link() {
+    if (timing) std::fclose(timing);
+  }
 };
+
+namespace {
+double steady_seconds(Clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+}  // namespace
 
 BlockDoc JackalRos::doc(const BlockDoc* sim) {
   BlockDoc d{
@@ -66,7 +78,9 @@ BlockDoc JackalRos::doc(const BlockDoc* sim) {
        {"master_timeout", "1", "s without an answer from the ROS master that stops the run"},
        {"velocity_limit", "20.4", "rad/s, velocity mode: 2 m/s top speed / 0.098 m wheel radius"},
        {"stop_hold", "0.1", "s of zero command (at `rate`) on every stop, then MODE_NONE"},
-       {"exclusive", "true", "refuse to run while another node publishes the command topic"}},
+       {"exclusive", "true", "refuse to run while another node publishes the command topic"},
+       {"timing_log", "\"\"",
+        "CSV file: per hit, sensor arrival, hit and send times (steady clock, s); \"\" = none"}},
       {{"command", "2",
         "[left, right]: wheel speeds in rad/s (mode velocity) or PWM duty (mode pwm)"}},
       {{"encoders", "2", "[w_L, w_R] rad/s, the latest /joint_states"},
@@ -94,6 +108,7 @@ JackalRos::JackalRos(const Params& p)
       joint_states_topic_(p.string("joint_states_topic", "joint_states")),
       imu_topic_(p.string("imu_topic", "imu/data")),
       cmd_topic_(p.string("cmd_topic", "cmd_drive")),
+      timing_log_(p.string("timing_log", "")),
       left_joints_(
           ros_io::split_names(p.string("left_joints", "front_left_wheel rear_left_wheel"))),
       right_joints_(
@@ -138,6 +153,15 @@ void JackalRos::start() {
   topics.left_joints = left_joints_;
   topics.right_joints = right_joints_;
   topics.master_period = master_timeout_ / 4;
+  if (!timing_log_.empty()) {
+    link_->timing = std::fopen(timing_log_.c_str(), "w");
+    if (!link_->timing)
+      throw RuntimeError(
+          fmt::format("jackal_ros '{}': cannot write timing_log '{}'", name_, timing_log_));
+    link_->timing_buffer.resize(1 << 20);  // the loop writes into it without allocating
+    std::setvbuf(link_->timing, link_->timing_buffer.data(), _IOFBF, link_->timing_buffer.size());
+    std::fprintf(link_->timing, "t,hit,joint_states_arrival,joint_states_stamp,sent,w_L,w_R\n");
+  }
   link_->ros = std::make_unique<ros_io::JackalLink>(topics);
   // Before t = 0: both sensors, a command subscriber, and no other command publisher.
   const std::string missing = link_->ros->wait_connected(connect_timeout_, exclusive_);
@@ -179,7 +203,6 @@ void JackalRos::output(const Context& c, std::span<Vector> y) {
     stop(fmt::format("no {} for {:.3f} s (timeout {} s)", ros.imu_topic(), imu_age, timeout_));
   y[kEncoders] << s.wheels[0], s.wheels[1];
   y[kImu] << s.imu[0], s.imu[1], s.imu[2];
-  last_age_ = js_age;
   L.age.add(js_age);
 }
 
@@ -202,7 +225,12 @@ void JackalRos::update(const Context& c, VecMap xd_next) {
   }
   publish(limits_.mode, sent_[0], sent_[1]);
   xd_next = sent_;
-  L.compute.add(seconds(L.hit_at, Clock::now()));
+  const auto sent_at = Clock::now();
+  L.compute.add(seconds(L.hit_at, sent_at));
+  if (L.timing)
+    std::fprintf(L.timing, "%.17g,%.9f,%.9f,%.9f,%.9f,%.17g,%.17g\n", c.t, steady_seconds(L.hit_at),
+                 steady_seconds(L.sample.joint_states_at), L.sample.joint_states_stamp,
+                 steady_seconds(sent_at), L.sample.wheels[0], L.sample.wheels[1]);
 }
 
 void JackalRos::finish(bool normal) {
@@ -222,6 +250,10 @@ void JackalRos::finish(bool normal) {
   }
   sent_.setZero();
   if (L.ros) L.ros->stop();
+  if (L.timing) {
+    std::fclose(L.timing);
+    L.timing = nullptr;
+  }
   if (!normal)
     std::fprintf(stderr, "jackal_ros '%s': stopped (%s); sent the zero command and MODE_NONE\n",
                  name_.c_str(), L.stop_reason.empty() ? "not a normal end" : L.stop_reason.c_str());

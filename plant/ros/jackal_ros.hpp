@@ -11,6 +11,8 @@
 // the run (RuntimeError); on every stop finish() sends the zero command for
 // `stop_hold` and then MODE_NONE. start() waits up to `connect_timeout` for the
 // first messages and for a /cmd_drive subscriber.
+// With `timing_log`, a CSV row per hit records when the newest /joint_states
+// arrived, when the hit ran and when its command was sent (steady clock, s).
 // Discrete state: the command last sent [left, right] (what the motors hold).
 #pragma once
 
@@ -42,10 +44,6 @@ class JackalRos : public Block {
   void finish(bool normal) override;
   std::vector<std::string> report() const override;
 
-  /// Latency instrumentation (benchmark): age of the newest /joint_states at the
-  /// last hit, s.
-  double last_joint_states_age() const { return last_age_; }
-
  private:
   struct Link;  // the ROS side (subscribers, publisher, threads)
 
@@ -56,11 +54,10 @@ class JackalRos : public Block {
   ros_io::CommandLimits limits_;
   double rate_, timeout_, connect_timeout_, master_timeout_, stop_hold_;
   bool exclusive_;
-  std::string ns_, joint_states_topic_, imu_topic_, cmd_topic_;
+  std::string ns_, joint_states_topic_, imu_topic_, cmd_topic_, timing_log_;
   std::vector<std::string> left_joints_, right_joints_;
   std::unique_ptr<Link> link_;
   Vector sent_ = Vector::Zero(2);
-  double last_age_ = 0.0;
 };
 
 }  // namespace aidrive

@@ -174,7 +174,7 @@ TEST_CASE("Ctrl-C stops the robot and the run exits 130 with its log", "[ros]") 
 
 TEST_CASE("the run stops the robot when the ROS master goes away", "[ros]") {
   // A master of its own: this process's node stays with process_master().
-  test::Roscore master;
+  test::Roscore master(test::ros_packages());
   test::TempDir dir("aidrive_master");
   test::ChildProcess node({test::jackal_sim_node()}, dir.path() + "/node", master.env());
   test::ChildProcess run(aidrive_run(dir.path() + "/run", {"--set", "plant.master_timeout=0.5"}),
