@@ -270,7 +270,7 @@ namespace {
 std::string cell(const MetricSpec& m, const std::optional<double>& v) {
   if (!v) return "—";
   if (m.kind == "stable") return *v > 0.5 ? "yes" : "**no**";
-  if (std::abs(*v) >= 100 || (*v != 0 && std::abs(*v) < 1e-3)) return fmt::format("{:.3g}", *v);
+  if (std::abs(*v) >= 100 || (*v != 0 && std::abs(*v) < 0.01)) return fmt::format("{:.3g}", *v);
   return fmt::format("{:.3f}", *v);
 }
 
