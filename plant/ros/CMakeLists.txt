@@ -105,6 +105,11 @@ foreach(f ${aidrive_launch_files})
   get_filename_component(n ${f} NAME)
   file(CREATE_LINK ${f} ${pkg}/launch/${n} SYMBOLIC)
 endforeach()
+# The CLI as a launch node (drops roslaunch's __name:= arguments), and the examples and
+# diagrams, so that $(find aidrive_ros)/examples/... works and their includes resolve.
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/scripts/aidrive_node ${pkg}/aidrive_node SYMBOLIC)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/examples ${pkg}/examples SYMBOLIC)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/diagrams ${pkg}/diagrams SYMBOLIC)
 
 # --- jackal_sim_node: the simulated Jackal on the robot's topics --------------------
 add_executable(jackal_sim_node jackal_sim_node.cpp)

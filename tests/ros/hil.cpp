@@ -23,11 +23,13 @@ namespace {
 
 constexpr const char* kJackalMd5 = "601cf097cd47c174590c366c6ddd5fb3";
 const std::string kExample = "examples/hil_velocity_step.yaml";  // [2, 3] rad/s from 1 s to 6 s
+const std::string kPwmExample = "examples/hil_pwm_step.yaml";    // PWM 0.3 from 1 s to 6 s
 
-std::vector<std::string> aidrive_run(const std::string& out, std::vector<std::string> extra) {
+std::vector<std::string> aidrive_run(const std::string& out, std::vector<std::string> extra,
+                                     const std::string& example = kExample) {
   std::vector<std::string> argv = {test::aidrive_cli(),
                                    "run",
-                                   test::source_file(kExample),
+                                   test::source_file(example),
                                    "--set",
                                    "plant.type=jackal_ros",
                                    "--out",
@@ -37,19 +39,20 @@ std::vector<std::string> aidrive_run(const std::string& out, std::vector<std::st
   return argv;
 }
 
-/// Waits until the robot is being driven by the step (a command near [2, 3]).
-bool driving(const ros_io::DriveRecorder& r) {
+/// Waits until the robot is being driven by the step: commands [left, ...] in `mode`.
+bool driving(const ros_io::DriveRecorder& r, int mode = 0, float left = 2.0f) {
   return test::wait_until(
       [&] {
         auto all = r.records();
-        return !all.empty() && all.back().mode == 0 && std::abs(all.back().left - 2.0f) < 1e-6f;
+        return !all.empty() && all.back().mode == mode && all.back().left == left;
       },
       15s);
 }
 
 /// Checks that a run stopped the robot: after `since`, a zero command arrived within
 /// `within` s, nothing but zeros followed, and the last message was MODE_NONE.
-void check_stopped(const ros_io::DriveRecorder& r, Clock::time_point since, double within) {
+void check_stopped(const ros_io::DriveRecorder& r, Clock::time_point since, double within,
+                   int mode = 0) {
   auto all = r.records();
   REQUIRE(!all.empty());
   auto first_zero = std::find_if(all.begin(), all.end(), [&](const ros_io::DriveRecord& x) {
@@ -64,7 +67,7 @@ void check_stopped(const ros_io::DriveRecorder& r, Clock::time_point since, doub
     CHECK(it->right == 0.0f);
   }
   CHECK(all.back().mode == -1);
-  CHECK(std::prev(all.end(), 2)->mode == 0);
+  CHECK(std::prev(all.end(), 2)->mode == mode);
 }
 
 /// The log is complete: a header and whole rows (every line ends; same column count).
@@ -154,22 +157,29 @@ TEST_CASE(
   CHECK(log.t().back() < 7.5);
 }
 
-TEST_CASE("Ctrl-C stops the robot and the run exits 130 with its log", "[ros]") {
+TEST_CASE("in PWM mode the wheels turn, and Ctrl-C stops the robot and exits 130 with its log",
+          "[ros]") {
   const auto& master = test::process_master();
   ros_io::ensure_node();
   ros_io::DriveRecorder recorder;
   test::TempDir dir("aidrive_sigint");
-  test::ChildProcess node({test::jackal_sim_node()}, dir.path() + "/node", master.env());
-  test::ChildProcess run(aidrive_run(dir.path() + "/run", {}), dir.path() + "/aidrive",
+  test::ChildProcess node({test::jackal_sim_node(), "--mode", "pwm"}, dir.path() + "/node",
+                          master.env());
+  test::ChildProcess run(aidrive_run(dir.path() + "/run", {}, kPwmExample), dir.path() + "/aidrive",
                          master.env());
-  REQUIRE(driving(recorder));
+  REQUIRE(driving(recorder, 1, 0.3f));
+  std::this_thread::sleep_for(1s);
   const auto interrupted = Clock::now();
   run.signal(SIGINT);
   auto code = run.wait(10s);
   INFO(run.out() << run.err());
   REQUIRE(code == 130);
-  check_stopped(recorder, interrupted, 0.3);
-  check_log(dir.path() + "/run/log.csv");
+  check_stopped(recorder, interrupted, 0.3, 1);
+  MemoryLog log = check_log(dir.path() + "/run/log.csv");
+  // PWM 0.3 on the ground: about 6 rad/s open loop (jackal.yaml's motors, no PID).
+  CHECK(log.column("cmd.out[0]").back() == 0.3);
+  CHECK(log.column("plant.encoders[0]").back() > 3.0);
+  CHECK(log.column("plant.encoders[1]").back() > 3.0);
 }
 
 TEST_CASE("the run stops the robot when the ROS master goes away", "[ros]") {
