@@ -179,7 +179,7 @@ Study load_study(const std::string& path) {
         throw InputError(fmt::format("unknown metric kind '{}'; expected one of {}", spec.kind,
                                      fmt::join(metric_kinds(), ", ")),
                          at(m["kind"], path));
-      if (spec.kind != "stable") {
+      if (spec.kind != "stable" || m["signal"]) {  // stable: optional, default every column
         const YAML::Node sig = m["signal"];
         if (sig && sig.IsSequence() && sig.size() > 0) {
           spec.signal = text(sig[0], path, "metric signal");
@@ -207,12 +207,13 @@ Study load_study(const std::string& path) {
 
 std::optional<double> compute_metric(const MetricSpec& m, const MemoryLog& log, bool run_ok) {
   const auto& t = log.t();
-  if (m.kind == "stable") {
+  if (m.kind == "stable" && m.signal.empty()) {
     if (!run_ok) return 0.0;
     for (const auto& c : log.columns())
       if (!metrics::bounded(log.column(c), m.bound)) return 0.0;
     return 1.0;
   }
+  if (m.kind == "stable" && !run_ok) return 0.0;
   if (t.empty()) return std::nullopt;
   const std::vector<double>* y = nullptr;
   for (std::size_t k = 0; !y && k <= m.alternatives.size(); ++k) {
@@ -247,7 +248,9 @@ std::optional<double> compute_metric(const MetricSpec& m, const MemoryLog& log, 
     }
   };
   std::optional<double> v;
-  if (m.kind == "rise_time")
+  if (m.kind == "stable")
+    v = metrics::bounded(*y, m.bound) ? 1.0 : 0.0;
+  else if (m.kind == "rise_time")
     v = metrics::rise_time(t, *y, m.from, value_of(m.target));
   else if (m.kind == "settling_time")
     v = metrics::settling_time(t, *y, m.from, value_of(m.target), m.band);

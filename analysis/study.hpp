@@ -28,7 +28,7 @@ struct MetricSpec {
   double from = 0;               ///< step time (s) for step-response metrics
   double band = 0.02;            ///< settling band
   double window_from = -1, window_to = -1;  ///< for mean/rms/peak (default: last 2 s)
-  double bound = 1e3;                       ///< stable: every logged |value| below this
+  double bound = 1e3;  ///< stable: every logged |value| (or only `signal`'s, if given) below this
   std::string where;
 };
 

@@ -166,3 +166,20 @@ TEST_CASE("a metric's signal may list alternatives; the first logged one is used
   CHECK_THROWS_WITH(aidrive::compute_metric(m, log, true),
                     Catch::Matchers::Contains("'a.out[0]' or 'c.out[0]' is not logged"));
 }
+
+TEST_CASE("stable with a signal checks only that signal against its bound", "[analysis][study]") {
+  aidrive::MemoryLog log;
+  log.header({"wheel[0]", "energy[0]"});
+  for (int k = 0; k <= 10; ++k) log.row(0.1 * k, {k % 2 ? 20.0 : -20.0, 5e3});
+  aidrive::MetricSpec m;
+  m.name = "stable";
+  m.kind = "stable";
+  m.bound = 1e4;
+  CHECK(*aidrive::compute_metric(m, log, true) == 1.0);  // every column below 1e4
+  m.signal = "wheel[0]";
+  m.bound = 10;
+  CHECK(*aidrive::compute_metric(m, log, true) == 0.0);  // the wheel swings to +-20
+  m.bound = 25;
+  CHECK(*aidrive::compute_metric(m, log, true) == 1.0);   // the energy column is not looked at
+  CHECK(*aidrive::compute_metric(m, log, false) == 0.0);  // a run that stopped is not stable
+}
