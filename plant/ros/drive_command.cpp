@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "plant/ros/ros_node.hpp"
+
 namespace aidrive::ros_io {
 
 DriveMode parse_drive_mode(const Params& p, const std::string& name) {
@@ -25,6 +27,16 @@ const char* mode_name(DriveMode m) {
       break;
   }
   return "none";
+}
+
+void require_ros_name(const Params& p, const std::string& name, const std::string& value,
+                      bool allow_empty) {
+  if (value.empty()) {
+    p.require(allow_empty, name, "must not be empty");
+    return;
+  }
+  const std::string why = name_error(value);
+  p.require(why.empty(), name, "'" + value + "' is not a ROS name: " + why);
 }
 
 Limited limit_command(const CommandLimits& limits, const Vector& command, Vector& out) {

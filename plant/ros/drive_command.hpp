@@ -25,6 +25,11 @@ struct CommandLimits {
   double bound() const { return mode == DriveMode::pwm ? 1.0 : velocity_limit; }
 };
 
+/// Fails (InputError naming the parameter) unless the parameter `name`'s value
+/// `value` is a valid ROS name; `allow_empty` for namespaces.
+void require_ros_name(const Params& p, const std::string& name, const std::string& value,
+                      bool allow_empty = false);
+
 /// Outcome of limiting one command.
 enum class Limited { ok, clamped, not_finite };
 

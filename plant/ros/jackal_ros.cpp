@@ -130,9 +130,10 @@ JackalRos::JackalRos(const Params& p)
   for (const auto& n : left_joints_)
     p.require(std::find(right_joints_.begin(), right_joints_.end(), n) == right_joints_.end(),
               "right_joints", "joint '" + n + "' is also in left_joints");
-  p.require(!joint_states_topic_.empty(), "joint_states_topic", "must not be empty");
-  p.require(!imu_topic_.empty(), "imu_topic", "must not be empty");
-  p.require(!cmd_topic_.empty(), "cmd_topic", "must not be empty");
+  ros_io::require_ros_name(p, "namespace", ns_, true);
+  ros_io::require_ros_name(p, "joint_states_topic", joint_states_topic_);
+  ros_io::require_ros_name(p, "imu_topic", imu_topic_);
+  ros_io::require_ros_name(p, "cmd_topic", cmd_topic_);
   set_sample_time(SampleTime::discrete(rate_));
   add_input("command", kSides, "[left, right] wheel speeds (rad/s) or PWM duty");
   add_output("encoders", kSides, "[w_L, w_R] rad/s from /joint_states");
@@ -264,21 +265,22 @@ std::vector<std::string> JackalRos::report() const {
   const Link& L = *link_;
   const ros_io::JackalLink& ros = *L.ros;
   const auto js = ros.joint_states_stats(), imu = ros.imu_stats();
-  return {fmt::format("{}: {} messages, max gap {}, {} rejected; {}: {} messages, max gap {}, {} "
-                      "rejected",
-                      ros.joint_states_topic(), js.count, ms(js.max_gap), js.rejected,
-                      ros.imu_topic(), imu.count, ms(imu.max_gap), imu.rejected),
-          fmt::format("{}: {} messages sent, mode {} ({} commands clamped, {} not finite and not "
-                      "sent)",
-                      ros.cmd_topic(), ros.sent(), ros_io::mode_name(limits_.mode), L.clamped,
-                      L.not_finite),
-          fmt::format(
-              "age of /joint_states at the hits: p50 {}, p99 {}, max {}; hit to publish: p50 "
-              "{}, p99 {}, max {}",
-              ms(L.age.percentile(0.5)), ms(L.age.percentile(0.99)), ms(L.age.max()),
-              ms(L.compute.percentile(0.5)), ms(L.compute.percentile(0.99)), ms(L.compute.max())),
-          fmt::format("timing: {} hits at {} Hz, {} later than half a period, max lateness {}",
-                      L.hits, rate_, L.late, ms(L.max_lateness))};
+  return {
+      fmt::format("{}: {} messages, max gap {}, {} rejected; {}: {} messages, max gap {}, {} "
+                  "rejected",
+                  ros.joint_states_topic(), js.count, ms(js.max_gap), js.rejected, ros.imu_topic(),
+                  imu.count, ms(imu.max_gap), imu.rejected),
+      fmt::format("{}: {} messages sent, mode {} ({} commands clamped, {} not finite and not "
+                  "sent)",
+                  ros.cmd_topic(), ros.sent(), ros_io::mode_name(limits_.mode), L.clamped,
+                  L.not_finite),
+      fmt::format("age of {} at the hits: p50 {}, p99 {}, max {}; hit to publish: p50 {}, p99 {}, "
+                  "max {}",
+                  ros.joint_states_topic(), ms(L.age.percentile(0.5)), ms(L.age.percentile(0.99)),
+                  ms(L.age.max()), ms(L.compute.percentile(0.5)), ms(L.compute.percentile(0.99)),
+                  ms(L.compute.max())),
+      fmt::format("timing: {} hits at {} Hz, {} later than half a period, max lateness {}", L.hits,
+                  rate_, L.late, ms(L.max_lateness))};
 }
 
 }  // namespace aidrive

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "blocks/generic/common.hpp"
+#include "plant/ros/drive_command.hpp"
 #include "plant/ros/drive_listener.hpp"
 
 namespace aidrive {
@@ -43,7 +44,8 @@ RosDriveSource::RosDriveSource(const Params& p)
   limits_.mode = ros_io::parse_drive_mode(p);
   limits_.velocity_limit = std::numeric_limits<double>::infinity();
   p.require(std::isfinite(timeout_) && timeout_ > 0, "timeout", "must be positive");
-  p.require(!topic_.empty(), "topic", "must not be empty");
+  ros_io::require_ros_name(p, "namespace", ns_, true);
+  ros_io::require_ros_name(p, "topic", topic_);
   set_sample_time(SampleTime::discrete(p.has("rate") ? sample_rate(p) : 1000.0));
   add_output("command", 2, "[left, right] from the latest /cmd_drive");
 }

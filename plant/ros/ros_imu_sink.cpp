@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "blocks/generic/common.hpp"
+#include "plant/ros/drive_command.hpp"
 #include "plant/ros/ros_node.hpp"
 #include "plant/ros/sensor_publishers.hpp"
 
@@ -31,7 +32,8 @@ RosImuSink::RosImuSink(const Params& p)
       ns_(p.string("namespace", "")),
       topic_(p.string("topic", "imu/data")),
       frame_id_(p.string("frame_id", "imu_link")) {
-  p.require(!topic_.empty(), "topic", "must not be empty");
+  ros_io::require_ros_name(p, "namespace", ns_, true);
+  ros_io::require_ros_name(p, "topic", topic_);
   set_sample_time(SampleTime::discrete(rate_));
   add_input("in", 3, "[gyro omega, acc_x, acc_y]");
 }

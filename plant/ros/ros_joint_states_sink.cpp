@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "blocks/generic/common.hpp"
+#include "plant/ros/drive_command.hpp"
 #include "plant/ros/ros_node.hpp"
 #include "plant/ros/sensor_publishers.hpp"
 
@@ -33,7 +34,8 @@ RosJointStatesSink::RosJointStatesSink(const Params& p)
       right_(ros_io::split_names(p.string("right_joints", "front_right_wheel rear_right_wheel"))) {
   p.require(!left_.empty(), "left_joints", "must name at least one joint");
   p.require(!right_.empty(), "right_joints", "must name at least one joint");
-  p.require(!topic_.empty(), "topic", "must not be empty");
+  ros_io::require_ros_name(p, "namespace", ns_, true);
+  ros_io::require_ros_name(p, "topic", topic_);
   set_sample_time(SampleTime::discrete(rate_));
   add_input("in", 2, "[w_L, w_R] rad/s");
 }

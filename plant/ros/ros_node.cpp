@@ -72,6 +72,11 @@ bool publishers_of(const std::string& topic, std::vector<std::string>& nodes) {
   return true;
 }
 
+std::string name_error(const std::string& name) {
+  std::string error;
+  return ros::names::validate(name, error) ? std::string() : error;
+}
+
 std::vector<std::string> split_names(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);

@@ -33,6 +33,9 @@ bool node_ok();
 /// answer; otherwise fills the nodes publishing `topic` (a resolved name).
 bool publishers_of(const std::string& topic, std::vector<std::string>& nodes);
 
+/// Why `name` is not a valid ROS graph resource name ("" when it is valid).
+std::string name_error(const std::string& name);
+
 /// Splits a space-separated list of names ("front_left_wheel rear_left_wheel").
 std::vector<std::string> split_names(const std::string& text);
 

@@ -230,4 +230,9 @@ TEST_CASE("one plant entry serves jackal_sim and jackal_ros", "[ros]") {
                                  20s);
   CHECK(twist.code == 2);
   CHECK_THAT(twist.err, Contains("twist is not a Drive mode"));
+  auto name = test::run_program({test::aidrive_cli(), "check", test::source_file(kExample), "--set",
+                                 "plant.type=jackal_ros", "--set", "plant.cmd_topic=cmd drive"},
+                                20s);
+  CHECK(name.code == 2);
+  CHECK_THAT(name.err, Contains("'cmd drive' is not a ROS name"));
 }
