@@ -120,10 +120,13 @@ WheelContact::Patch WheelContact::patch(const Context& c, int i) const {
   out.slip = {twist[0] - twist[2] * y - radius_ * w[sides_[i]], twist[1] + twist[2] * x};
   const Eigen::Vector2d z = c.xc.segment<2>(2 * i);
   const double speed = out.slip.norm();
-  const double stribeck = std::exp(-std::pow(speed / stribeck_velocity_, stribeck_exponent_));
+  const double u = speed / stribeck_velocity_;
+  const double stribeck =  // exp(-x^delta), the usual Gaussian shape without pow()
+      std::exp(stribeck_exponent_ == 2.0 ? -u * u : -std::pow(u, stribeck_exponent_));
   const Eigen::Vector2d mu = mu_k_ + (mu_s_ - mu_k_) * stribeck;  // mu_j(|s|)
   const double m_slip = mu.cwiseProduct(out.slip).norm();         // |M s|
-  const double fade = std::exp(-std::pow(speed / damping_velocity_, 2));
+  const double q = speed / damping_velocity_;
+  const double fade = std::exp(-q * q);
   for (int j = 0; j < 2; ++j) {
     const double alpha = sigma0_[j] * m_slip / (normal_[i] * mu[j] * mu[j]);
     out.zdot[j] = out.slip[j] - alpha * z[j];  // z' = s - sigma0 |M s| / (N mu^2) z

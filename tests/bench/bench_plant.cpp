@@ -1,12 +1,15 @@
 // Real-time factor of the simulated Jackal alone: 20 s of driving on the ground
 // in a circle, integrated with CVODE BDF, in each control mode.
 //   bench_plant [repetitions (default 5)] [duration s (default 20)]
-// Prints, per case, the median wall time over the repetitions, the real-time
-// factor (simulated / wall), and the solver statistics of one run.
+// Prints, per case, the median wall and CPU (this process) times over the
+// repetitions, the real-time factors (simulated / wall, simulated / CPU: the
+// CPU figure is the one to compare on a shared, loaded machine), and the
+// solver statistics of one run.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -37,6 +40,17 @@ wires:
                      duration, c.command, jackal_yaml, c.mode, c.extra);
 }
 
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -62,23 +76,25 @@ int main(int argc, char** argv) {
       "bench_plant: {} s of simulated driving on the ground, CVODE BDF rtol 1e-6 atol 1e-8, "
       "median of {} runs\n",
       duration, repetitions);
-  fmt::print("{:<30} {:>9} {:>9} {:>9} {:>10} {:>10}\n", "case", "wall [s]", "RTF [x]", "restarts",
-             "RHS evals", "RHS/sim s");
+  fmt::print("{:<30} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10}\n", "case", "wall [s]", "RTF wall",
+             "CPU [s]", "RTF CPU", "restarts", "RHS evals", "RHS/sim s");
   for (const Case& c : cases) {
-    std::vector<double> walls;
+    std::vector<double> walls, cpus;
     RunStats stats;
     for (int r = 0; r < repetitions; ++r) {
       LoadedDiagram d = load_diagram_string(diagram(c, duration, jackal_yaml), registry);
       Simulator sim(*d.diagram, d.time);
       sim.set_log(nullptr, LogSpec{});
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_seconds();
       stats = sim.run();
+      cpus.push_back(cpu_seconds() - c0);
       walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
-    std::sort(walls.begin(), walls.end());
-    const double wall = walls[walls.size() / 2];
-    fmt::print("{:<30} {:>9.3f} {:>9.1f} {:>9} {:>10} {:>10.0f}\n", c.name, wall, duration / wall,
-               stats.solver_restarts, stats.rhs_evals, stats.rhs_evals / duration);
+    const double wall = median(walls), cpu = median(cpus);
+    fmt::print("{:<30} {:>9.3f} {:>9.1f} {:>9.3f} {:>9.1f} {:>9} {:>10} {:>10.0f}\n", c.name, wall,
+               duration / wall, cpu, duration / cpu, stats.solver_restarts, stats.rhs_evals,
+               stats.rhs_evals / duration);
   }
   return 0;
 }
