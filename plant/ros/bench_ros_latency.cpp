@@ -13,7 +13,9 @@
 //   + processing    (hit -> command published: the diagram and roscpp's publish)
 //   + transport out (published -> received here)
 // The block's times come from its timing_log. Prints p50, p99 and max of each.
-// Usage: bench_ros_latency [seconds=10] [rate_hz=500]
+// Usage: bench_ros_latency [seconds=10] [rate_hz=500] [nagle]
+// `nagle`: receive /cmd_drive without asking for TCP_NODELAY, as the Jackal's MCU
+// bridge (rosserial_server) does, to see what Nagle's algorithm costs.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -66,6 +68,7 @@ struct Stat {
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::stod(argv[1]) : 10.0;
   const double rate = argc > 2 ? std::stod(argv[2]) : 500.0;
+  const bool nagle = argc > 3 && std::string(argv[3]) == "nagle";
   ros_io::Roscore master(AIDRIVE_ROS_PACKAGES);
   master.install();
   ros_io::ensure_node();
@@ -75,11 +78,14 @@ int main(int argc, char** argv) {
   const long n = std::lround((seconds + 3.0) * rate);  // publish past the run's end
   std::vector<double> published(n, 0.0), received(n, 0.0);
   std::mutex m;
-  ros_io::DriveRecorder recorder("cmd_drive", [&](const ros_io::DriveRecord& r) {
-    const long j = tag_of(r.left);
-    std::lock_guard<std::mutex> lock(m);
-    if (r.mode == 0 && j >= 0 && j < n && received[j] == 0.0) received[j] = steady(r.at);
-  });
+  ros_io::DriveRecorder recorder(
+      "cmd_drive",
+      [&](const ros_io::DriveRecord& r) {
+        const long j = tag_of(r.left);
+        std::lock_guard<std::mutex> lock(m);
+        if (r.mode == 0 && j >= 0 && j < n && received[j] == 0.0) received[j] = steady(r.at);
+      },
+      !nagle);
   ros_io::JointStatesPublisher js("", "joint_states", {"front_left_wheel", "rear_left_wheel"},
                                   {"front_right_wheel", "rear_right_wheel"});
   ros_io::ImuPublisher imu("", "imu/data", "imu_link", 9.81);
@@ -147,8 +153,9 @@ int main(int argc, char** argv) {
   }
   fmt::print(
       "bench_ros_latency: /joint_states ({} Hz) -> /cmd_drive (loop {} Hz) on loopback, "
-      "{} s ({} s warm-up not counted), {} messages answered, {} unmatched\n",
-      rate - kPhaseSweep, rate, seconds, kWarmup, e2e.v.size(), late_or_lost);
+      "{} s ({} s warm-up not counted), {} messages answered, {} unmatched{}\n",
+      rate - kPhaseSweep, rate, seconds, kWarmup, e2e.v.size(), late_or_lost,
+      nagle ? "; /cmd_drive received WITHOUT tcp_nodelay (Nagle on)" : "");
   fmt::print("{}\n{}\n{}\n{}\n{}\n{}\n", e2e.line("end to end"), t_in.line("transport in"),
              wait.line("wait for hit"), proc.line("processing"), t_out.line("transport out"),
              stack.line("without wait"));

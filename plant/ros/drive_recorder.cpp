@@ -31,11 +31,11 @@ struct DriveRecorder::Impl {
 };
 
 DriveRecorder::DriveRecorder(const std::string& topic,
-                             std::function<void(const DriveRecord&)> on_record)
+                             std::function<void(const DriveRecord&)> on_record, bool tcp_nodelay)
     : impl_(std::make_unique<Impl>()) {
   impl_->on_record = std::move(on_record);
   impl_->sub = impl_->node.handle().subscribe(topic, 1000, &Impl::on_drive, impl_.get(),
-                                              ros::TransportHints().tcpNoDelay());
+                                              ros::TransportHints().tcpNoDelay(tcp_nodelay));
   impl_->node.spin();
 }
 

@@ -22,8 +22,11 @@ struct DriveRecord {
 class DriveRecorder {
  public:
   /// `on_record` (optional) is called on the recorder's thread for each message.
+  /// `tcp_nodelay`: ask the publisher to disable Nagle's algorithm (the robot's MCU
+  /// bridge, rosserial_server, does not ask).
   explicit DriveRecorder(const std::string& topic = "cmd_drive",
-                         std::function<void(const DriveRecord&)> on_record = {});
+                         std::function<void(const DriveRecord&)> on_record = {},
+                         bool tcp_nodelay = true);
   ~DriveRecorder();
   std::vector<DriveRecord> records() const;
   std::size_t count() const;
