@@ -17,14 +17,24 @@ if(AIDRIVE_ROS_PYTHON)
   endif()
 endif()
 
-if(NOT (roscpp_FOUND AND sensor_msgs_FOUND AND AIDRIVE_GENCPP
-        AND AIDRIVE_GENCPP_TEMPLATES AND aidrive_genmsg_ok))
-  message(STATUS "aidrive: ROS 1 not found (roscpp ${roscpp_FOUND}, sensor_msgs "
-                 "${sensor_msgs_FOUND}, gen_cpp.py "
-                 "'${AIDRIVE_GENCPP}', genmsg for /usr/bin/python3 ${aidrive_genmsg_ok}): the "
-                 "jackal_ros block, jackal_sim_node and test_ros are NOT built. Install "
-                 "ros-core-dev libsensor-msgs-dev python3-genmsg python3-gencpp "
-                 "(scripts/install-deps.sh) to build them.")
+set(aidrive_ros_missing)
+if(NOT roscpp_FOUND)
+  list(APPEND aidrive_ros_missing "roscpp (ros-core-dev)")
+endif()
+if(NOT sensor_msgs_FOUND)
+  list(APPEND aidrive_ros_missing "sensor_msgs (libsensor-msgs-dev)")
+endif()
+if(NOT AIDRIVE_GENCPP OR NOT AIDRIVE_GENCPP_TEMPLATES)
+  list(APPEND aidrive_ros_missing "gen_cpp.py (python3-gencpp)")
+endif()
+if(NOT aidrive_genmsg_ok)
+  list(APPEND aidrive_ros_missing "genmsg for /usr/bin/python3 (python3-genmsg)")
+endif()
+if(aidrive_ros_missing)
+  list(JOIN aidrive_ros_missing ", " aidrive_ros_missing)
+  message(STATUS "aidrive: ROS 1 not found (missing: ${aidrive_ros_missing}): the jackal_ros "
+                 "block, jackal_sim_node and test_ros are NOT built; install the Debian packages "
+                 "with scripts/install-deps.sh to build them.")
   return()
 endif()
 message(STATUS "aidrive: ROS 1 found: building jackal_ros, jackal_sim_node, bench_ros_latency")
