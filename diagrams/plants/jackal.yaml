@@ -35,7 +35,7 @@ transmission_damping: 0.6    # N m s/rad [chosen]: damping ratio ~0.9 of the tor
                              #   ~0.2 with the chassis on the ground (the robot rocks a little on stops)
 drivetrain_viscous: 0.02     # N m s/rad [chosen]: gearbox and bearing viscous losses
 drivetrain_coulomb: 0.4      # N m [chosen]: gearbox breakaway, ~1 % of the stall torque
-drivetrain_coulomb_speed: 0.05  # rad/s [chosen]: tanh smoothing; Jacobian tau_c/(J w_c) ~ 360/s
+drivetrain_coulomb_speed: 0.05  # rad/s [chosen]: tanh smoothing; Jacobian tau_c/(J_1 w_c) ~ 460/s
 
 # --- chassis ---------------------------------------------------------------
 mass: 18.431                 # kg [design, urdf]: chassis 16.523 + 4 wheels 0.477
@@ -46,7 +46,9 @@ wheel_radius: 0.098          # m [urdf, thesis]
 gravity: 9.81                # m/s^2; normal load per wheel = mass gravity / 4 = 45.2 N
 
 # --- wheel-ground contact: LuGre bristles per wheel, [longitudinal, lateral] ---
-mu_kinetic: [0.5, 0.505]     # [urdf]: the Gazebo model's mu1 = mu2 = 0.5; lateral x 1.01 for the thesis' b (below)
+mu_kinetic: [0.5, 0.505]     # [urdf]: the Gazebo model's mu1 = mu2 = 0.5, lateral x 1.01 [thesis]: a pivot's
+                             #   virtual width is b = 2 (c^2 + rho^2 a^2) / c (a, c: half wheelbase and
+                             #   track, rho = lateral/longitudinal; docs/plant.md): 0.5621 m for rho = 1.01
 mu_static: [0.7, 0.707]      # [chosen]: static 1.4 x kinetic, a usual ratio for rubber; makes stick-slip
 stribeck_velocity: 0.02      # m/s [chosen]: slip speed of the static-to-kinetic drop
 stribeck_exponent: 2         # [chosen]: Gaussian Stribeck curve
