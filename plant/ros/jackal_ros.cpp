@@ -256,8 +256,9 @@ void JackalRos::finish(bool normal) {
     L.timing = nullptr;
   }
   if (!normal)
-    std::fprintf(stderr, "jackal_ros '%s': stopped (%s); sent the zero command and MODE_NONE\n",
-                 name_.c_str(), L.stop_reason.empty() ? "not a normal end" : L.stop_reason.c_str());
+    std::fprintf(stderr, "jackal_ros '%s': stopped (%s); %s\n", name_.c_str(),
+                 L.stop_reason.empty() ? "not a normal end" : L.stop_reason.c_str(),
+                 L.ros ? "sent the zero command and MODE_NONE" : "nothing sent (not connected)");
 }
 
 std::vector<std::string> JackalRos::report() const {
