@@ -371,6 +371,7 @@ struct Loader {
           if (!kv.second.IsSequence()) fail(kv.second, path, "log.signals must be a list");
           for (const auto& s : kv.second) {
             std::string sig = string_of(s, path, "a log signal");
+            if (optional_missing(*out.diagram, sig)) continue;
             check_signal(*out.diagram, sig, where(s, path));
             out.log.signals.push_back(sig);
           }
@@ -396,11 +397,25 @@ struct Loader {
           for (const auto& s : sigs) pp.signals.push_back(string_of(s, path, "a plot signal"));
         else
           fail(sigs, path, "plot signals must be a name or a list of names");
-        for (const auto& s : pp.signals) check_signal(*out.diagram, s, where(sigs, path));
-        out.plot.push_back(std::move(pp));
+        std::vector<std::string> present;
+        for (auto& s : pp.signals) {
+          if (optional_missing(*out.diagram, s)) continue;
+          check_signal(*out.diagram, s, where(sigs, path));
+          present.push_back(s);
+        }
+        pp.signals = std::move(present);
+        if (!pp.signals.empty()) out.plot.push_back(std::move(pp));
       }
     }
     return out;
+  }
+
+  // "b.port?" is optional: dropped when the diagram has no such output (a
+  // simulated plant's `truth` that a hardware block lacks); the '?' is removed.
+  static bool optional_missing(const Diagram& d, std::string& sig) {
+    if (sig.empty() || sig.back() != '?') return false;
+    sig.pop_back();
+    return d.find_output(sig.substr(0, sig.find('['))).slot < 0;
   }
 
   static void check_signal(const Diagram& d, const std::string& sig, const std::string& loc) {

@@ -395,7 +395,7 @@ struct Simulator::Impl {
     for (std::size_t s = 0; s < run.size(); ++s) {
       auto& r = run[s];
       if (r.schedule < 0 || !sched[r.schedule].hits(tick)) continue;
-      if (d.slots[s].xd_size > 0) {
+      {  // every discrete block gets its update, with or without state
         r.xd_next = r.xd;
         try {
           d.slots[s].block->update(context(static_cast<int>(s), t, xc.data()),
@@ -504,7 +504,7 @@ RunStats Simulator::run() {
   const std::int64_t end_tick = I.timebase->floor_ticks(duration);
   bool wall = I.opt.wall_clock;
   for (const auto& slot : I.d.slots) wall = wall || slot.block->needs_wall_clock();
-  const auto wall_start = std::chrono::steady_clock::now();
+  auto wall_start = std::chrono::steady_clock::now();
 
   auto stop_all = [&](bool normal) {
     for (auto& slot : I.d.slots) {
@@ -526,6 +526,8 @@ RunStats Simulator::run() {
       slot.block->start();
     }
     I.init_solver();
+    // Wall time starts after start(): a hardware block may wait there for its link.
+    wall_start = std::chrono::steady_clock::now();
 
     std::int64_t tick = 0;
     double t = 0.0;
@@ -571,6 +573,13 @@ RunStats Simulator::run() {
     }
     I.stats.t_end = t;
     I.stats.completed = !I.stats.interrupted;
+  } catch (const RuntimeError& e) {
+    stop_all(false);
+    // Block reports (message counts, overruns) matter most when a run failed.
+    std::string what = e.what();
+    for (const auto& slot : I.d.slots)
+      for (auto& line : slot.block->report()) what += "\n  " + slot.name + ": " + line;
+    throw RuntimeError(what);
   } catch (...) {
     stop_all(false);
     throw;

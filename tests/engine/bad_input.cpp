@@ -187,3 +187,15 @@ TEST_CASE("include merges a parameter file under the block's own entries", "[eng
   CHECK_THROWS_WITH(load("blocks:\n  c: {type: constant, include: nothere.yaml}\n"),
                     Contains("cannot open included file"));
 }
+
+TEST_CASE("a log or plot signal ending in '?' is dropped when the diagram lacks it",
+          "[engine][input]") {
+  auto d = aidrive::load_diagram_string(
+      std::string(good) +
+          "log: {signals: [g.out, \"plant.truth?\", \"c.out?\"]}\n"
+          "plot: [{signals: [\"plant.truth?\"]}, {signals: [\"g.out?\"]}]\n",
+      all_blocks());
+  CHECK(d.log.signals == std::vector<std::string>{"g.out", "c.out"});
+  REQUIRE(d.plot.size() == 1);
+  CHECK(d.plot[0].signals == std::vector<std::string>{"g.out"});
+}
