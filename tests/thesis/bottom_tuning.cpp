@@ -16,7 +16,7 @@ const char* const kBelief = "belief settling 2% [s]";
 }  // namespace
 
 TEST_CASE(
-    "thesis: the tuned bottom layer settles within 0.5 s; smaller tau and larger kappa_x "
+    "the tuned bottom layer settles within 0.5 s, smaller tau and larger kappa_x "
     "and kappa_a speed it up, and kappa_a is the first to go unstable",
     "[thesis]") {
   const auto r = run_thesis_study(kStudy, {"tau-1", "tau-0.1", "kappa_x-0.1", "kappa_a-0.02",
@@ -34,7 +34,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "thesis: the bottom layer runs at loop rates from 50 to 500 Hz, smoother the faster; at "
+    "the bottom layer runs at loop rates from 50 to 500 Hz, smoother the faster, at "
     "20 Hz forward Euler diverges with the tuned tau",
     "[thesis]") {
   const auto r =

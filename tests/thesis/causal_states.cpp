@@ -12,7 +12,7 @@ const char* const kSettle = "mu_v w_R settling 2% [s]";
 }  // namespace
 
 TEST_CASE(
-    "thesis: with c = 1 tripling kappa_v barely speeds the causal states up, and a somewhat "
+    "with c = 1 tripling kappa_v barely speeds the causal states up, and a somewhat "
     "larger kappa_v makes the 500 Hz loop diverge",
     "[thesis]") {
   const auto r = run_thesis_study(kStudy, {"c1-kv1", "c1-kv3", "c1-kv8", "c1-kv12"});
@@ -25,7 +25,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "thesis: with c = 0.1 kappa_v = 4 converges well and the stable range grows about "
+    "with c = 0.1 kappa_v = 4 converges well and the stable range grows about "
     "tenfold",
     "[thesis]") {
   const auto r =
@@ -46,7 +46,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "thesis: with continuous beliefs (CVODE) no kappa_v diverges: the instability belongs to "
+    "with continuous beliefs (CVODE) no kappa_v diverges, the instability belongs to "
     "the explicit Euler loop, not to the controller",
     "[thesis]") {
   const auto r =

@@ -14,9 +14,8 @@ const char* const kYawRms = "yaw-rate RMS [rad/s]";
 const char* const kOmegaBelief = "omega belief [rad/s]";
 }  // namespace
 
-TEST_CASE(
-    "thesis: on the box both controllers settle within 0.5 s on the wheel measurements, alike",
-    "[thesis]") {
+TEST_CASE("on the box both controllers settle within 0.5 s on the wheel measurements, alike",
+          "[thesis]") {
   const auto r =
       run_thesis_study(kStudy, {"nh-1-pivot-box-noise-free", "nh-2-circle-box-noise-free",
                                 "h-1-pivot-box-noise-free", "h-2-circle-box-noise-free"});
@@ -35,8 +34,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "thesis: on the ground the hierarchical controller's yaw rate oscillates more; faster "
-    "encoders shrink the gap; pivoting and circling oscillate alike",
+    "on the ground the hierarchical controller's yaw rate oscillates more, faster "
+    "encoders shrink the gap, pivoting and circling oscillate alike",
     "[thesis]") {
   const auto r =
       run_thesis_study(kStudy, {"nh-3-pivot-ground", "nh-4-circle-ground", "h-3-pivot-ground",
@@ -64,8 +63,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "thesis: on the box the top layer's omega belief settles short of the prior, on the "
-    "ground it does not; the causal states settle at the kinematic wheel speeds",
+    "on the box the top layer's omega belief settles short of the prior, on the "
+    "ground it does not, the causal states settle at the kinematic wheel speeds",
     "[thesis]") {
   const auto r =
       run_thesis_study(kStudy, {"nh-2-circle-box", "h-2-circle-box", "h-4-circle-ground"});
