@@ -110,7 +110,7 @@ TEST_CASE("a study with a bad run or metric is rejected before running", "[analy
       Catch::Matchers::Contains("run 'a'") && Catch::Matchers::Contains("does not exist"));
 }
 
-TEST_CASE("a study's compare panels draw one figure per group; run figures can be switched off",
+TEST_CASE("a study's compare panels draw one figure per group, and run figures can be switched off",
           "[analysis][study]") {
   namespace fs = std::filesystem;
   fs::path dir = fs::temp_directory_path() / "aidrive_compare_test";
@@ -151,7 +151,7 @@ TEST_CASE("a study's compare panels draw one figure per group; run figures can b
                     Catch::Matchers::Contains("low < high"));
 }
 
-TEST_CASE("a metric's signal may list alternatives; the first logged one is used",
+TEST_CASE("a metric's signal may list alternatives, the first logged one is used",
           "[analysis][study]") {
   aidrive::MemoryLog log;
   log.header({"b.out[0]"});
