@@ -36,6 +36,11 @@ endif()
 
 # Warnings as errors on our code only (dependencies come in as SYSTEM includes).
 set(AIDRIVE_WARNINGS -Wall -Wextra -Werror)
+if(AIDRIVE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # gcc 12 with -fsanitize=address reports false "may be used uninitialized"
+  # warnings inside libstdc++ (<regex>, via Catch2); the sanitizers check this at run time.
+  list(APPEND AIDRIVE_WARNINGS -Wno-maybe-uninitialized)
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(analysis)

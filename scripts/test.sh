@@ -1,9 +1,51 @@
 #!/usr/bin/env bash
-# The whole test suite (builds first if needed). Tests that need a ROS master
-# start their own roscore on a free loopback port and stop it by its pid.
+# The whole test suite (builds first if needed), in three stages:
+#   1. build/       ctest of the normal build (tests that need a ROS master start
+#                   their own roscore on a free loopback port and stop it by its pid);
+#   2. build-asan/  the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
+#                   (without ROS), any report fails the test that triggered it;
+#   3. build-fuzz/  the diagram-loader fuzzer (clang, libFuzzer) for 60 s on the
+#                   committed corpus (docs/hardening.md).
+# Arguments go to the first ctest only (e.g. -R 'engine:'). Environment:
+#   AIDRIVE_JOBS=n            parallel jobs (default: nproc)
+#   AIDRIVE_SANITIZERS=0      skip stage 2;  AIDRIVE_FUZZ_SECONDS=0 skips stage 3
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${AIDRIVE_JOBS:-$(nproc)}
+fuzz_seconds=${AIDRIVE_FUZZ_SECONDS:-60}
+stage() { echo "== test.sh: $1 ($(date -u +%H:%M:%S))"; }
+
+stage "1/3 normal build and tests"
 [ -d build ] || cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" "$@"
+
+if [ "${AIDRIVE_SANITIZERS:-1}" != 0 ]; then
+  stage "2/3 tests under ASan + UBSan (build-asan)"
+  [ -f build-asan/CMakeCache.txt ] ||
+    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAIDRIVE_SANITIZE=ON \
+      -DAIDRIVE_WITH_ROS=OFF
+  # The CLI and the test executables only (the benchmarks are not run here).
+  mapfile -t targets < <(cmake --build build-asan --target help | sed -n 's/^\.\.\. \(aidrive\|test_[a-z_]*\)$/\1/p')
+  cmake --build build-asan -j"$jobs" --target "${targets[@]}"
+  # Leaks, heap errors and undefined behaviour all abort the test with a report.
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$jobs"
+fi
+
+if ((fuzz_seconds > 0)); then
+  stage "3/3 fuzzing the diagram loader for ${fuzz_seconds} s (build-fuzz)"
+  [ -f build-fuzz/CMakeCache.txt ] ||
+    cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DAIDRIVE_FUZZ=ON -DAIDRIVE_TESTS=OFF -DAIDRIVE_WITH_ROS=OFF
+  cmake --build build-fuzz -j"$jobs" --target fuzz_diagram
+  # New inputs go to a scratch directory; the committed corpus is only read.
+  # A crash, leak, timeout or out-of-memory leaves its reproducer in build-fuzz/.
+  scratch=$(mktemp -d)
+  trap 'rm -rf "$scratch"' EXIT
+  (cd build-fuzz && ./tests/fuzz/fuzz_diagram -max_total_time="$fuzz_seconds" -timeout=10 \
+    -rss_limit_mb=2048 -max_len=8192 -dict=../tests/fuzz/diagram.dict -print_final_stats=1 \
+    "$scratch" ../tests/fuzz/corpus)
+fi
+stage "done"

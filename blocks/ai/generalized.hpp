@@ -17,11 +17,6 @@ namespace aidrive::gc {
 using Ref = Eigen::Ref<Eigen::VectorXd>;
 using CRef = Eigen::Ref<const Eigen::VectorXd>;
 
-/// Embedding order of a generalized vector of `size` elements and n components.
-inline int order_of(Eigen::Index size, int n) {
-  return static_cast<int>(size / n) - 1;
-}
-
 /// The shift operator D = (superdiagonal ones, (p+1)x(p+1)) ⊗ I_n as a matrix
 /// (eq. 2.6); for tests and documentation, the functions below never form it.
 Eigen::MatrixXd shift_matrix(int n, int order);

@@ -29,7 +29,7 @@
 namespace {
 std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
-void count() {
+[[maybe_unused]] void count() {
   if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
@@ -70,7 +70,7 @@ using namespace aidrive::test;
 
 namespace {
 
-struct Counting {
+struct [[maybe_unused]] Counting {
   Counting() {
     allocations = 0;
     counting = true;
@@ -80,7 +80,7 @@ struct Counting {
 };
 
 // The thesis' two layers (top n_x=3, n_y=1, n_v=2; bottom n_x=2, n_y=2, n_a=2).
-Params top_params(int order, bool discrete) {
+[[maybe_unused]] Params top_params(int order, bool discrete) {
   Params p = make_params("layer", {{"n_x", num(3)},
                                    {"order", num(order)},
                                    {"tau", num(0.5)},
@@ -94,7 +94,7 @@ Params top_params(int order, bool discrete) {
   if (discrete) p.set("rate", num(500));
   return p;
 }
-Params bottom_params(int order, bool discrete) {
+[[maybe_unused]] Params bottom_params(int order, bool discrete) {
   Params p =
       make_params("layer", {{"n_x", num(2)},
                             {"order", num(order)},
@@ -163,7 +163,9 @@ TEST_CASE("a hierarchical layer step allocates nothing on the heap", "[ai][alloc
 }
 
 TEST_CASE("the small active inference blocks allocate nothing when called", "[ai][allocation]") {
-#ifdef AIDRIVE_AI_COUNTING
+#ifndef AIDRIVE_AI_COUNTING
+  WARN("allocation counting is unavailable in this build (sanitizer or not glibc)");
+#else
   std::mt19937 rng(42);
   const int order = 4;
   Driver ex(std::make_unique<EpsX>(make_params("eps_x", {{"n_x", num(3)}, {"order", num(order)}})));

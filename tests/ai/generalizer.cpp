@@ -8,6 +8,7 @@
 
 #include "engine/errors.hpp"
 #include "tests/ai/fixture.hpp"
+#include "tests/support/sim_helpers.hpp"
 
 using namespace aidrive;
 using namespace aidrive::test;
@@ -150,4 +151,32 @@ TEST_CASE("the generalizer rejects a bad order, rate or method", "[ai][generaliz
   CHECK_THROWS_WITH(make(7, 10, "window"), Catch::Contains("order") && Catch::Contains("0..6"));
   CHECK_THROWS_WITH(make(2, 0, "window"), Catch::Contains("rate"));
   CHECK_THROWS_WITH(make(2, 10, "central"), Catch::Contains("recursive or window"));
+}
+
+TEST_CASE("in a diagram the generalizer samples a ramp at its rate and differentiates it",
+          "[ai][generalizer][diagram]") {
+  // y = 2 t + 1 sampled at 50 Hz: order 1 is 2 from the second sample on, order 2 is 0
+  // from the third; the output is held between samples.
+  const RunResult r = run_yaml(R"(
+diagram: generalized_ramp
+time: {duration: 1.0}
+blocks:
+  t: {type: clock}
+  ramp: {type: gain, k: 2}
+  offset: {type: constant, value: 1}
+  y: {type: sum, signs: "++"}
+  g: {type: generalizer, order: 2, rate: 50, method: window}
+wires: [t.out -> ramp.in, ramp.out -> y.in1, offset.out -> y.in2, y.out -> g.in]
+log: {rate: 200, signals: [g.out]}
+)");
+  const auto& t = r.log.t();
+  const auto &y0 = r.log.column("g.out[0]"), &y1 = r.log.column("g.out[1]");
+  const auto& y2 = r.log.column("g.out[2]");
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double sample = std::floor(t[k] * 50 + 1e-9) / 50;  // time of the held sample
+    INFO("t = " << t[k]);
+    CHECK(y0[k] == Approx(2 * sample + 1).margin(1e-12));
+    if (sample >= 0.02 - 1e-12) CHECK(y1[k] == Approx(2.0).margin(1e-9));
+    if (sample >= 0.04 - 1e-12) CHECK(y2[k] == Approx(0.0).margin(1e-6));
+  }
 }

@@ -5,7 +5,6 @@
 
 #include <catch2/catch.hpp>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -73,8 +72,9 @@ TEST_CASE(
 TEST_CASE("the two-layer example also runs with continuous layers integrated by CVODE",
           "[ai][examples][stack]") {
   // Drop the layers' `rate: 500`: beliefs, causal states and actions become continuous states.
-  const std::string yaml =
-      std::regex_replace(read("examples/two_layer.yaml"), std::regex("\n    rate: 500"), "");
+  std::string yaml = read("examples/two_layer.yaml");
+  for (std::size_t at; (at = yaml.find("\n    rate: 500")) != std::string::npos;)
+    yaml.erase(at, std::string("\n    rate: 500").size());
   REQUIRE(yaml.find("rate: 500") == std::string::npos);
   const RunResult r = run_yaml(yaml);
   REQUIRE(r.stats.completed);

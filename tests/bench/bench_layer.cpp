@@ -7,7 +7,8 @@
 // A third column calls the shared pure functions directly (no block API).
 // Prints a table of medians and spread over repeats, and the ratio.
 //
-//   build-*/tests/bench/bench_layer [steps-per-repeat] [repeats]
+//   build-*/tests/bench/bench_layer [repeats (default 15)] [steps (default 200000)]
+// Prints a Markdown section (scripts/bench.sh assembles docs/PERFORMANCE.md).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -261,15 +262,20 @@ void bench(long steps, int repeats) {
   // Same equations, same numbers: check before timing.
   {
     BlockPath blocks(P);
+    FunctionPath functions(P);
     HandPath<P> hand;
     for (int k = 0; k < 2000; ++k) {
       blocks.step(eta_v, yt_v, yb_v);
+      functions.step(eta_v, yt_v, yb_v);
       hand.step(eta, y_t, y_b);
     }
-    const double diff = std::max((blocks.top.x - hand.top_state()).cwiseAbs().maxCoeff(),
-                                 (blocks.bottom.x - hand.bottom_state()).cwiseAbs().maxCoeff());
+    const double diff = std::max({(blocks.top.x - hand.top_state()).cwiseAbs().maxCoeff(),
+                                  (blocks.bottom.x - hand.bottom_state()).cwiseAbs().maxCoeff(),
+                                  (functions.xt - hand.top_state()).cwiseAbs().maxCoeff(),
+                                  (functions.xb - hand.bottom_state()).cwiseAbs().maxCoeff()});
     if (!(diff < 1e-9)) {
-      fmt::print("order {}: the two implementations disagree by {:.3g}\n", P, diff);
+      fmt::print(stderr, "bench_layer: order {}: the implementations disagree by {:.3g}\n", P,
+                 diff);
       std::exit(1);
     }
   }
@@ -299,18 +305,24 @@ void bench(long steps, int repeats) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const long steps = argc > 1 ? std::atol(argv[1]) : 200000;
-  const int repeats = argc > 2 ? std::atoi(argv[2]) : 11;
+  const int repeats = argc > 1 ? std::atoi(argv[1]) : 15;
+  const long steps = argc > 2 ? std::atol(argv[2]) : 200000;
+  fmt::print("## Active inference: one hierarchical two-layer step (bench_layer)\n\n");
   fmt::print(
-      "hierarchical 2-layer step (output + derivatives + Euler update of both layers), "
-      "{} steps x {} repeats\n",
-      steps, repeats);
-  fmt::print("ns per step: median (min-max over repeats)\n\n");
+      "The thesis' controller sizes (top n_x=3, n_y=1, n_v=2; bottom n_x=2, n_y=2, n_a=2). A step "
+      "is both layers' outputs (top.down -> bottom.prior, bottom.up -> top.below), their "
+      "derivatives and a forward Euler update of every state at 500 Hz: through the block API "
+      "(two `layer` blocks, called as the engine calls them), through the shared functions of "
+      "blocks/ai/layer_model.hpp without the block API, and as a hand-written fixed-size Eigen "
+      "implementation of the same equations in the same binary (checked to agree to 1e-9 before "
+      "timing). ns per step, median (min-max) over {} repeats of {} steps.\n\n",
+      repeats, steps);
   fmt::print(
       "| order | block API | shared functions, no API | hand-written fixed-size Eigen | "
       "ratio block API / hand-written |\n");
-  fmt::print("|---|---|---|---|---|\n");
+  fmt::print("|---:|---:|---:|---:|---:|\n");
   bench<3>(steps, repeats);
   bench<6>(steps, repeats);
+  fmt::print("\n");
   return 0;
 }
