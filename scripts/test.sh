@@ -22,9 +22,11 @@ ctest --test-dir build --output-on-failure -j"$jobs" "$@"
 
 if [ "${AIDRIVE_SANITIZERS:-1}" != 0 ]; then
   stage "2/3 tests under ASan + UBSan (build-asan)"
+  # -O1 -g1 without NDEBUG: assertions (Eigen's index and size checks among them)
+  # stay on, and it compiles in about 60 % of the time of -O2 -g.
   [ -f build-asan/CMakeCache.txt ] ||
-    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAIDRIVE_SANITIZE=ON \
-      -DAIDRIVE_WITH_ROS=OFF
+    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+      -DAIDRIVE_SANITIZE=ON -DAIDRIVE_WITH_ROS=OFF
   # The CLI and the test executables only (the benchmarks are not run here).
   mapfile -t targets < <(cmake --build build-asan --target help | sed -n 's/^\.\.\. \(aidrive\|test_[a-z_]*\)$/\1/p')
   cmake --build build-asan -j"$jobs" --target "${targets[@]}"
@@ -37,8 +39,8 @@ fi
 if ((fuzz_seconds > 0)); then
   stage "3/3 fuzzing the diagram loader for ${fuzz_seconds} s (build-fuzz)"
   [ -f build-fuzz/CMakeCache.txt ] ||
-    cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DAIDRIVE_FUZZ=ON -DAIDRIVE_TESTS=OFF -DAIDRIVE_WITH_ROS=OFF
+    cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+      -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DAIDRIVE_FUZZ=ON -DAIDRIVE_TESTS=OFF -DAIDRIVE_WITH_ROS=OFF
   cmake --build build-fuzz -j"$jobs" --target fuzz_diagram
   # New inputs go to a scratch directory; the committed corpus is only read.
   # A crash, leak, timeout or out-of-memory leaves its reproducer in build-fuzz/.
