@@ -17,6 +17,12 @@
 //   update()       discrete states only, at each sample hit, after every output of
 //                  that instant was computed and logged
 //   finish()       once per run, on every stop (normal end, error, interrupt)
+//
+// Ordering guarantee: the engine calls a block's output() before its derivatives()
+// (continuous) or update() (discrete) at the same instant, with the same t, the
+// same state buffer and values, and every feedthrough input already complete; so a
+// block may reuse in derivatives()/update() what its output() computed from state
+// and feedthrough inputs (the layer block reuses its prediction errors).
 #pragma once
 
 #include <Eigen/Dense>

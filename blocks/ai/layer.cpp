@@ -54,14 +54,27 @@ void Layer::output(const Context& c, std::span<Vector> y) {
     y[out_down_] = mu_v.head(m_.n_v);
   }
   if (m_.n_a > 0) y[out_action_] = x.segment(lx + lv, m_.n_a).cwiseMax(m_.a_min).cwiseMin(m_.a_max);
-  layer_errors(m_, mu_x, mu_v, c.u(in_prior_), input_or_empty(c, in_y_), w_);
+  layer_errors(m_, mu_x, mu_v, c.u(in_prior_), input_or_empty(c, in_y_), w_);  // eq. 4.8, 4.9, 5.2
+  fresh_ = true;
+  fresh_t_ = c.t;
+  fresh_x_ = x.data();
   y[out_F_][0] = layer_free_energy(m_, w_);
   layer_up(m_, w_, y[out_up_]);
 }
 
 void Layer::rhs(const Context& c, VecMap dx) {
-  layer_rhs(m_, state(c), c.u(in_prior_), input_or_empty(c, in_y_), input_or_empty(c, in_below_),
-            w_, dx);
+  // The errors depend on the state, prior and y only, not on `below`: those of the
+  // output() just before at this instant are still valid (engine/block.hpp). A
+  // direct caller that skipped output(), or passes another t or state buffer, gets
+  // them anew.
+  const ConstVecMap& x = state(c);
+  if (!errors_fresh(c)) {
+    const int lx = m_.len(m_.n_x), lv = m_.len(m_.n_v);
+    layer_errors(m_, x.segment(0, lx), x.segment(lx, lv), c.u(in_prior_),
+                 input_or_empty(c, in_y_), w_);
+  }
+  fresh_ = false;  // used once: the next call at this instant may follow a state change
+  layer_rhs_from_errors(m_, x, input_or_empty(c, in_below_), w_, dx);
 }
 
 void Layer::derivatives(const Context& c, VecMap dxc) {

@@ -31,11 +31,19 @@ class Layer : public Block {
     return index >= 0 ? c.u(static_cast<std::size_t>(index)) : empty_;
   }
   void rhs(const Context& c, VecMap dx);
+  bool errors_fresh(const Context& c) const {
+    return fresh_ && c.t == fresh_t_ && state(c).data() == fresh_x_;
+  }
 
   LayerModel m_;
   LayerWork w_;
   Vector empty_, dx_;
   int state_size_ = 0;
+  // output() leaves the errors of (t, state, prior, y) in w_; the engine calls
+  // derivatives()/update() next at the same instant, which reuse them (block.hpp).
+  bool fresh_ = false;
+  double fresh_t_ = 0.0;
+  const double* fresh_x_ = nullptr;
   int in_prior_ = -1, in_y_ = -1, in_below_ = -1;
   int out_mu_x_ = -1, out_mu_v_ = -1, out_down_ = -1, out_action_ = -1, out_F_ = -1, out_up_ = -1;
 };

@@ -339,18 +339,24 @@ void layer_flow(const LayerModel& m, const LayerWork& w, const gc::CRef& mu_x, c
   }
 }
 
-void layer_rhs(const LayerModel& m, const gc::CRef& x, const gc::CRef& eta, const gc::CRef& y,
-               const gc::CRef& below, LayerWork& w, gc::Ref dx) {
+void layer_rhs_from_errors(const LayerModel& m, const gc::CRef& x, const gc::CRef& below,
+                           LayerWork& w, gc::Ref dx) {
   const int lx = m.len(m.n_x), lv = m.len(m.n_v);
   const auto mu_x = x.segment(0, lx);
   const auto mu_v = x.segment(lx, lv);
   const auto a = x.segment(lx + lv, m.n_a);
-  layer_errors(m, mu_x, mu_v, eta, y, w);
   layer_dF_dmu_x(m, w, w.dF_dmu_x);
   if (m.n_v > 0) layer_dF_dmu_v(m, w, below, w.dF_dmu_v);
   if (m.n_a > 0) layer_dF_da(m, w, w.dF_da);
   layer_flow(m, w, mu_x, mu_v, a, dx.segment(0, lx), dx.segment(lx, lv),
              dx.segment(lx + lv, m.n_a));
+}
+
+void layer_rhs(const LayerModel& m, const gc::CRef& x, const gc::CRef& eta, const gc::CRef& y,
+               const gc::CRef& below, LayerWork& w, gc::Ref dx) {
+  const int lx = m.len(m.n_x), lv = m.len(m.n_v);
+  layer_errors(m, x.segment(0, lx), x.segment(lx, lv), eta, y, w);
+  layer_rhs_from_errors(m, x, below, w, dx);
 }
 
 }  // namespace aidrive

@@ -97,6 +97,12 @@ void layer_up(const LayerModel& m, const LayerWork& w, gc::Ref out);
 void layer_flow(const LayerModel& m, const LayerWork& w, const gc::CRef& mu_x, const gc::CRef& mu_v,
                 const gc::CRef& a, gc::Ref dmu_x, gc::Ref dmu_v, gc::Ref da);
 
+/// Gradients and flow for state x = [mu_x~; mu_v~; a] from the errors already in `w`
+/// (layer_errors at the same mu_x~, mu_v~, eta and y): the part of layer_rhs that
+/// depends on `below`, for a caller that has just computed the errors for its outputs.
+void layer_rhs_from_errors(const LayerModel& m, const gc::CRef& x, const gc::CRef& below,
+                           LayerWork& w, gc::Ref dx);
+
 /// Everything at once: errors, gradients and flow for state x = [mu_x~; mu_v~; a].
 void layer_rhs(const LayerModel& m, const gc::CRef& x, const gc::CRef& eta, const gc::CRef& y,
                const gc::CRef& below, LayerWork& w, gc::Ref dx);
