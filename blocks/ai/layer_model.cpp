@@ -283,55 +283,127 @@ LayerWork::LayerWork(const LayerModel& m)
       dF_da(m.n_a),
       up(m.n_x) {}
 
+// The layer-level equations below are written as loops over orders k and
+// components, fused per equation: with the few components and orders of a layer
+// (sizes known only at run time) the calls and loop setup of one Eigen
+// expression per term cost more than the arithmetic (tests/bench/bench_layer,
+// docs/PERFORMANCE.md). Generalized vectors are order-major: element k*n + j is
+// order k of component j; matrices are column-major, G(r, j) = G.data()[j*rows + r].
+
+namespace {
+// out[k*r + i] = a[k*r + i] - sum_j G(i, j) x[k*c + j] for orders k = 0..p: a~ - (I ⊗ G) x~ (eq. 2.7)
+// and xi = Pi out.
+void minus_per_order(const Eigen::MatrixXd& G, const double* a, const double* x, const double* pi,
+                     int orders, double* out, double* xi) {
+  const int r = static_cast<int>(G.rows()), c = static_cast<int>(G.cols());
+  const double* g = G.data();
+  for (int k = 0; k < orders; ++k, a += r, x += c, out += r, xi += r, pi += r)
+    for (int i = 0; i < r; ++i) {
+      double s = 0.0;
+      for (int j = 0; j < c; ++j) s += g[j * r + i] * x[j];
+      out[i] = a[i] - s;
+      xi[i] = pi[i] * out[i];
+    }
+}
+}  // namespace
+
 void layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_v,
                   const gc::CRef& eta, const gc::CRef& y, LayerWork& w) {
-  gc::eps_x(mu_x, eta, m.tau, w.eps_x);  // eq. 4.9
-  gc::weight(m.pi_x, w.eps_x, w.xi_x);
-  if (m.n_y > 0) {
-    gc::eps_y(y, mu_x, m.G_y, w.eps_y);  // eq. 4.8
-    gc::weight(m.pi_y, w.eps_y, w.xi_y);
-  }
-  if (m.n_v > 0) {
-    gc::eps_v(mu_v, mu_x, m.G_v, w.eps_v);  // eq. 5.2
-    gc::weight(m.pi_v, w.eps_v, w.xi_v);
-  }
+  const int nx = m.n_x, lx = m.len(nx), orders = m.order + 1;
+  const double tau = m.tau;
+  const double* mx = mu_x.data();
+  double *ex = w.eps_x.data(), *xx = w.xi_x.data();
+  const double* pix = m.pi_x.data();
+  // eps_x^(k) = mu_x^(k+1) - f(mu_x^(k)) = mu_x^(k+1) + mu_x^(k)/tau, mu_x^(p+1) = 0 (eq. 4.9)
+  for (int i = 0; i < lx - nx; ++i) ex[i] = mx[i + nx] + mx[i] / tau;
+  for (int i = lx - nx; i < lx; ++i) ex[i] = mx[i] / tau;
+  for (int j = 0; j < nx; ++j) ex[j] -= eta[j] / tau;  // order 0 only: - eta/tau (eq. 4.1)
+  for (int i = 0; i < lx; ++i) xx[i] = pix[i] * ex[i];  // xi = Pi eps
+  // eps_y^(k) = y^(k) - G_y mu_x^(k) (eq. 2.2, 4.8, 2.10)
+  if (m.n_y > 0)
+    minus_per_order(m.G_y, y.data(), mx, m.pi_y.data(), orders, w.eps_y.data(), w.xi_y.data());
+  // eps_v^(k) = mu_v^(k) - G_v mu_x^(k) (eq. 5.2)
+  if (m.n_v > 0)
+    minus_per_order(m.G_v, mu_v.data(), mx, m.pi_v.data(), orders, w.eps_v.data(), w.xi_v.data());
 }
 
+namespace {
+double half_weighted_square(const Eigen::VectorXd& eps, const Eigen::VectorXd& xi) {
+  double s = 0.0;
+  for (Eigen::Index i = 0; i < eps.size(); ++i) s += eps[i] * xi[i];  // eps^T Pi eps
+  return 0.5 * s;
+}
+}  // namespace
+
 double layer_free_energy(const LayerModel& m, const LayerWork& w) {
-  double F = gc::quadratic(m.pi_x, w.eps_x);  // eq. 5.1
-  if (m.n_y > 0) F += gc::quadratic(m.pi_y, w.eps_y);
-  if (m.n_v > 0) F += gc::quadratic(m.pi_v, w.eps_v);
+  double F = half_weighted_square(w.eps_x, w.xi_x);  // eq. 5.1
+  if (m.n_y > 0) F += half_weighted_square(w.eps_y, w.xi_y);
+  if (m.n_v > 0) F += half_weighted_square(w.eps_v, w.xi_v);
   return F;
 }
 
+namespace {
+// out[k*c + j] -= sum_i G(i, j) z[k*r + i] for orders k: out -= (I ⊗ G)^T z~.
+void sub_per_order_transpose(const Eigen::MatrixXd& G, const double* z, int orders, double* out) {
+  const int r = static_cast<int>(G.rows()), c = static_cast<int>(G.cols());
+  const double* g = G.data();
+  for (int k = 0; k < orders; ++k, z += r, out += c)
+    for (int j = 0; j < c; ++j) {
+      double s = 0.0;
+      for (int i = 0; i < r; ++i) s += g[j * r + i] * z[i];
+      out[j] -= s;
+    }
+}
+}  // namespace
+
 void layer_dF_dmu_x(const LayerModel& m, const LayerWork& w, gc::Ref out) {
-  gc::deps_x_dmu_x_transpose(w.xi_x, m.n_x, m.tau, out);           // eq. 4.14
-  if (m.n_y > 0) gc::sub_per_order_transpose(m.G_y, w.xi_y, out);  // d eps_y/d mu_x = -G_y
-  if (m.n_v > 0) gc::sub_per_order_transpose(m.G_v, w.xi_v, out);  // d eps_v/d mu_x = -G_v, eq. 5.5
+  const int nx = m.n_x, lx = m.len(nx), orders = m.order + 1;
+  const double tau = m.tau;
+  const double* xx = w.xi_x.data();
+  double* g = out.data();
+  // (D + I/tau)^T xi_x: D^T moves order k-1 up to k, plus xi_x/tau (eq. 4.14)
+  for (int j = 0; j < nx; ++j) g[j] = xx[j] / tau;
+  for (int i = nx; i < lx; ++i) g[i] = xx[i - nx] + xx[i] / tau;
+  if (m.n_y > 0) sub_per_order_transpose(m.G_y, w.xi_y.data(), orders, g);  // d eps_y/d mu_x = -G_y
+  if (m.n_v > 0) sub_per_order_transpose(m.G_v, w.xi_v.data(), orders, g);  // -G_v, eq. 5.5
 }
 
 void layer_dF_dmu_v(const LayerModel& m, const LayerWork& w, const gc::CRef& below, gc::Ref out) {
-  out = w.xi_v;  // d eps_v/d mu_v = I, eq. 5.2
-  if (m.has_dy_dv()) gc::add_per_order_transpose(m.dy_dv, w.xi_y, out);  // eq. 5.18
-  out.head(m.n_v) += m.c * below;  // c dF_{h-1}/d eta_{h-1}, eq. 6.1
+  const int ny = m.n_y, nv = m.n_v, p = m.order;
+  const bool sign_model = m.has_dy_dv();
+  const double* S = m.dy_dv.data();
+  for (int k = 0; k <= p; ++k)
+    for (int r = 0; r < nv; ++r) {
+      const int i = k * nv + r;
+      double g = w.xi_v[i];  // d eps_v/d mu_v = I, eq. 5.2
+      if (sign_model)
+        for (int q = 0; q < ny; ++q) g += S[r * ny + q] * w.xi_y[k * ny + q];  // eq. 5.18
+      if (k == 0) g += m.c * below[r];  // c dF_{h-1}/d eta_{h-1}, eq. 6.1
+      out[i] = g;
+    }
 }
 
 void layer_dF_da(const LayerModel& m, const LayerWork& w, gc::Ref out) {
-  gc::dF_da(m.dy_da, w.xi_y, out);  // eq. 2.14, 4.15
+  const int ny = m.n_y;
+  const double* A = m.dy_da.data();
+  for (int i = 0; i < m.n_a; ++i) {
+    double g = 0.0;  // (dy/da)^T Pi_y^(0) eps_y^(0), order 0 only (eq. 2.14, 4.15)
+    for (int r = 0; r < ny; ++r) g += A[i * ny + r] * w.xi_y[r];
+    out[i] = g;
+  }
 }
 
 void layer_up(const LayerModel& m, const LayerWork& w, gc::Ref out) {
-  gc::dF_deta(w.xi_x, m.n_x, m.tau, out);  // eq. 5.4
+  for (int j = 0; j < m.n_x; ++j) out[j] = -w.xi_x[j] / m.tau;  // d eps_x^(0)/d eta = -I/tau, eq. 5.4
 }
 
 void layer_flow(const LayerModel& m, const LayerWork& w, const gc::CRef& mu_x, const gc::CRef& mu_v,
                 const gc::CRef& a, gc::Ref dmu_x, gc::Ref dmu_v, gc::Ref da) {
-  gc::shift(mu_x, m.n_x, dmu_x);
-  dmu_x -= m.kappa_x * w.dF_dmu_x;  // eq. 2.13, 5.5
-  if (m.n_v > 0) {
-    gc::shift(mu_v, m.n_v, dmu_v);
-    dmu_v -= m.kappa_v * w.dF_dmu_v;  // eq. 5.4, 6.1
-  }
+  const int lx = m.len(m.n_x), lv = m.len(m.n_v);
+  for (int i = 0; i < lx; ++i)  // D mu_x~ - kappa_x dF/dmu_x~, mu_x^(p+1) = 0 (eq. 2.13, 5.5)
+    dmu_x[i] = (i + m.n_x < lx ? mu_x[i + m.n_x] : 0.0) - m.kappa_x * w.dF_dmu_x[i];
+  for (int i = 0; i < lv; ++i)  // eq. 5.4, 6.1
+    dmu_v[i] = (i + m.n_v < lv ? mu_v[i + m.n_v] : 0.0) - m.kappa_v * w.dF_dmu_v[i];
   for (int i = 0; i < m.n_a; ++i) {
     const double rate = -m.kappa_a * w.dF_da[i];  // eq. 2.14
     const bool held = (a[i] >= m.a_max[i] && rate > 0) || (a[i] <= m.a_min[i] && rate < 0);
