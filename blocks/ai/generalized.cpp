@@ -54,7 +54,8 @@ void per_order_transpose_loop(const Eigen::MatrixXd& G, const double* z, double*
 }  // namespace
 
 void per_order(const Eigen::MatrixXd& G, const CRef& x, Ref out) {
-  per_order_loop<false>(G, x.data(), out.data(), out.size() / G.rows(), 1.0);  // (I ⊗ G) x~, eq. 2.7
+  // (I ⊗ G) x~, eq. 2.7
+  per_order_loop<false>(G, x.data(), out.data(), out.size() / G.rows(), 1.0);
 }
 
 void sub_per_order_transpose(const Eigen::MatrixXd& G, const CRef& z, Ref out) {
@@ -82,7 +83,7 @@ void eps_x(const CRef& mu_x, const CRef& eta, double tau, Ref out) {
 
 void eps_v(const CRef& mu_v, const CRef& mu_x, const Eigen::MatrixXd& G_v, Ref out) {
   per_order_loop<false>(G_v, mu_x.data(), out.data(), out.size() / G_v.rows(), 1.0);  // G_v mu_x
-  for (Eigen::Index i = 0; i < out.size(); ++i) out[i] = mu_v[i] - out[i];          // eq. 5.2
+  for (Eigen::Index i = 0; i < out.size(); ++i) out[i] = mu_v[i] - out[i];            // eq. 5.2
 }
 
 void weight(const CRef& pi, const CRef& eps, Ref xi) {
@@ -98,7 +99,7 @@ double quadratic(const CRef& pi, const CRef& eps) {
 void deps_x_dmu_x_transpose(const CRef& xi_x, int n_x, double tau, Ref out) {
   for (Eigen::Index i = 0; i < xi_x.size(); ++i) {
     const double prev = i >= n_x ? xi_x[i - n_x] : 0.0;  // block superdiagonal I, transposed
-    out[i] = prev + xi_x[i] / tau;                        // block diagonal I/tau, eq. 4.14
+    out[i] = prev + xi_x[i] / tau;                       // block diagonal I/tau, eq. 4.14
   }
 }
 

@@ -70,8 +70,8 @@ void Layer::rhs(const Context& c, VecMap dx) {
   const ConstVecMap& x = state(c);
   if (!errors_fresh(c)) {
     const int lx = m_.len(m_.n_x), lv = m_.len(m_.n_v);
-    layer_errors(m_, x.segment(0, lx), x.segment(lx, lv), c.u(in_prior_),
-                 input_or_empty(c, in_y_), w_);
+    layer_errors(m_, x.segment(0, lx), x.segment(lx, lv), c.u(in_prior_), input_or_empty(c, in_y_),
+                 w_);
   }
   fresh_ = false;  // used once: the next call at this instant may follow a state change
   layer_rhs_from_errors(m_, x, input_or_empty(c, in_below_), w_, dx);

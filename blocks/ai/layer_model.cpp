@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <type_traits>
 
 #include "blocks/ai/kinematic_map.hpp"
 #include "engine/errors.hpp"
@@ -291,19 +292,52 @@ LayerWork::LayerWork(const LayerModel& m)
 // order k of component j; matrices are column-major, G(r, j) = G.data()[j*rows + r].
 
 namespace {
-// out[k*r + i] = a[k*r + i] - sum_j G(i, j) x[k*c + j] for orders k = 0..p: a~ - (I ⊗ G) x~ (eq. 2.7)
-// and xi = Pi out.
+// The products with G_y, G_v, dy_dv are a few rows and columns: the kernels below
+// take their sizes as template arguments when both are 1..3 (unrolled loops) and
+// as run-time values (R = C = 0) otherwise; the sizes still come from the diagram.
+template <class F>
+void with_small_sizes(int r, int c, F&& f) {
+  auto cols = [&](auto R) {
+    switch (c) {
+      case 1:
+        return f(R, std::integral_constant<int, 1>{});
+      case 2:
+        return f(R, std::integral_constant<int, 2>{});
+      case 3:
+        return f(R, std::integral_constant<int, 3>{});
+      default:
+        return f(std::integral_constant<int, 0>{}, std::integral_constant<int, 0>{});
+    }
+  };
+  switch (r) {
+    case 1:
+      return cols(std::integral_constant<int, 1>{});
+    case 2:
+      return cols(std::integral_constant<int, 2>{});
+    case 3:
+      return cols(std::integral_constant<int, 3>{});
+    default:
+      return f(std::integral_constant<int, 0>{}, std::integral_constant<int, 0>{});
+  }
+}
+
+// out[k*r + i] = a[k*r + i] - sum_j G(i, j) x[k*c + j] for orders k = 0..p: a~ - (I ⊗ G) x~
+// (eq. 2.7) and xi = Pi out.
 void minus_per_order(const Eigen::MatrixXd& G, const double* a, const double* x, const double* pi,
                      int orders, double* out, double* xi) {
-  const int r = static_cast<int>(G.rows()), c = static_cast<int>(G.cols());
-  const double* g = G.data();
-  for (int k = 0; k < orders; ++k, a += r, x += c, out += r, xi += r, pi += r)
-    for (int i = 0; i < r; ++i) {
-      double s = 0.0;
-      for (int j = 0; j < c; ++j) s += g[j * r + i] * x[j];
-      out[i] = a[i] - s;
-      xi[i] = pi[i] * out[i];
-    }
+  with_small_sizes(static_cast<int>(G.rows()), static_cast<int>(G.cols()), [&](auto R, auto C) {
+    const int r = R ? R() : static_cast<int>(G.rows()), c = C ? C() : static_cast<int>(G.cols());
+    const double* g = G.data();
+    const double *ak = a, *xk = x, *pk = pi;
+    double *ok = out, *qk = xi;
+    for (int k = 0; k < orders; ++k, ak += r, xk += c, ok += r, qk += r, pk += r)
+      for (int i = 0; i < r; ++i) {
+        double s = 0.0;
+        for (int j = 0; j < c; ++j) s += g[j * r + i] * xk[j];
+        ok[i] = ak[i] - s;
+        qk[i] = pk[i] * ok[i];
+      }
+  });
 }
 }  // namespace
 
@@ -317,7 +351,7 @@ void layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_
   // eps_x^(k) = mu_x^(k+1) - f(mu_x^(k)) = mu_x^(k+1) + mu_x^(k)/tau, mu_x^(p+1) = 0 (eq. 4.9)
   for (int i = 0; i < lx - nx; ++i) ex[i] = mx[i + nx] + mx[i] / tau;
   for (int i = lx - nx; i < lx; ++i) ex[i] = mx[i] / tau;
-  for (int j = 0; j < nx; ++j) ex[j] -= eta[j] / tau;  // order 0 only: - eta/tau (eq. 4.1)
+  for (int j = 0; j < nx; ++j) ex[j] -= eta[j] / tau;   // order 0 only: - eta/tau (eq. 4.1)
   for (int i = 0; i < lx; ++i) xx[i] = pix[i] * ex[i];  // xi = Pi eps
   // eps_y^(k) = y^(k) - G_y mu_x^(k) (eq. 2.2, 4.8, 2.10)
   if (m.n_y > 0)
@@ -329,9 +363,13 @@ void layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_
 
 namespace {
 double half_weighted_square(const Eigen::VectorXd& eps, const Eigen::VectorXd& xi) {
-  double s = 0.0;
-  for (Eigen::Index i = 0; i < eps.size(); ++i) s += eps[i] * xi[i];  // eps^T Pi eps
-  return 0.5 * s;
+  const double *e = eps.data(), *x = xi.data();
+  const Eigen::Index n = eps.size();
+  double s0 = 0.0, s1 = 0.0;  // two partial sums: half the dependency chain
+  Eigen::Index i = 0;
+  for (; i + 1 < n; i += 2) s0 += e[i] * x[i], s1 += e[i + 1] * x[i + 1];  // eps^T Pi eps
+  if (i < n) s0 += e[i] * x[i];
+  return 0.5 * (s0 + s1);
 }
 }  // namespace
 
@@ -345,14 +383,18 @@ double layer_free_energy(const LayerModel& m, const LayerWork& w) {
 namespace {
 // out[k*c + j] -= sum_i G(i, j) z[k*r + i] for orders k: out -= (I ⊗ G)^T z~.
 void sub_per_order_transpose(const Eigen::MatrixXd& G, const double* z, int orders, double* out) {
-  const int r = static_cast<int>(G.rows()), c = static_cast<int>(G.cols());
-  const double* g = G.data();
-  for (int k = 0; k < orders; ++k, z += r, out += c)
-    for (int j = 0; j < c; ++j) {
-      double s = 0.0;
-      for (int i = 0; i < r; ++i) s += g[j * r + i] * z[i];
-      out[j] -= s;
-    }
+  with_small_sizes(static_cast<int>(G.rows()), static_cast<int>(G.cols()), [&](auto R, auto C) {
+    const int r = R ? R() : static_cast<int>(G.rows()), c = C ? C() : static_cast<int>(G.cols());
+    const double* g = G.data();
+    const double* zk = z;
+    double* ok = out;
+    for (int k = 0; k < orders; ++k, zk += r, ok += c)
+      for (int j = 0; j < c; ++j) {
+        double s = 0.0;
+        for (int i = 0; i < r; ++i) s += g[j * r + i] * zk[i];
+        ok[j] -= s;
+      }
+  });
 }
 }  // namespace
 
@@ -394,16 +436,23 @@ void layer_dF_da(const LayerModel& m, const LayerWork& w, gc::Ref out) {
 }
 
 void layer_up(const LayerModel& m, const LayerWork& w, gc::Ref out) {
-  for (int j = 0; j < m.n_x; ++j) out[j] = -w.xi_x[j] / m.tau;  // d eps_x^(0)/d eta = -I/tau, eq. 5.4
+  for (int j = 0; j < m.n_x; ++j)
+    out[j] = -w.xi_x[j] / m.tau;  // d eps_x^(0)/d eta = -I/tau, eq. 5.4
 }
 
 void layer_flow(const LayerModel& m, const LayerWork& w, const gc::CRef& mu_x, const gc::CRef& mu_v,
                 const gc::CRef& a, gc::Ref dmu_x, gc::Ref dmu_v, gc::Ref da) {
-  const int lx = m.len(m.n_x), lv = m.len(m.n_v);
-  for (int i = 0; i < lx; ++i)  // D mu_x~ - kappa_x dF/dmu_x~, mu_x^(p+1) = 0 (eq. 2.13, 5.5)
-    dmu_x[i] = (i + m.n_x < lx ? mu_x[i + m.n_x] : 0.0) - m.kappa_x * w.dF_dmu_x[i];
-  for (int i = 0; i < lv; ++i)  // eq. 5.4, 6.1
-    dmu_v[i] = (i + m.n_v < lv ? mu_v[i + m.n_v] : 0.0) - m.kappa_v * w.dF_dmu_v[i];
+  // Locals and raw pointers: a store through dmu_x could otherwise alias m.kappa_x.
+  const auto flow = [](int n, int len, double kappa, const double* mu, const double* grad,
+                       double* out) {
+    for (int i = 0; i < len - n; ++i)
+      out[i] = mu[i + n] - kappa * grad[i];                         // D mu~ - kappa dF/dmu~
+    for (int i = len - n; i < len; ++i) out[i] = -kappa * grad[i];  // mu^(p+1) = 0
+  };
+  flow(m.n_x, m.len(m.n_x), m.kappa_x, mu_x.data(), w.dF_dmu_x.data(),
+       dmu_x.data());  // eq. 2.13, 5.5
+  if (m.n_v > 0)
+    flow(m.n_v, m.len(m.n_v), m.kappa_v, mu_v.data(), w.dF_dmu_v.data(), dmu_v.data());  // eq. 6.1
   for (int i = 0; i < m.n_a; ++i) {
     const double rate = -m.kappa_a * w.dF_da[i];  // eq. 2.14
     const bool held = (a[i] >= m.a_max[i] && rate > 0) || (a[i] <= m.a_min[i] && rate < 0);

@@ -94,6 +94,56 @@ TEST_CASE("outputs that are not feedthrough really do not move with the inputs",
   CHECK(d.out("up") != up);
 }
 
+TEST_CASE(
+    "derivatives and update reuse output()'s errors only at the same instant and state, and "
+    "never stale",
+    "[ai][layer]") {
+  std::mt19937 rng(5);
+  auto params = [&](bool discrete) {
+    std::initializer_list<Entry> common = {
+        {"n_x", num(3)}, {"order", num(3)}, {"n_y", num(3)},      {"n_v", num(3)},
+        {"n_a", num(3)}, {"tau", num(0.3)}, {"kappa_a", num(0.7)}};
+    Params p = make_params("layer", common);
+    if (discrete) p.set("rate", Value::number(100));
+    return p;
+  };
+  const Vector x = random_vector(rng, 3 * 4 + 3 * 4 + 3), prior = random_vector(rng, 3),
+               y = random_vector(rng, 12), below = random_vector(rng, 3);
+  auto driver = [&](bool discrete) {
+    auto d = std::make_unique<Driver>(std::make_unique<Layer>(params(discrete)));
+    (discrete ? d->xd : d->xc) = x;
+    d->in("prior") = prior;
+    d->in("y") = y;
+    d->in("below") = below;
+    return d;
+  };
+  // Continuous: without output(), after output(), and with below changed in between
+  // (as the engine does: below is the up of the layer below, computed later).
+  auto plain = driver(false), reused = driver(false);
+  const Vector expect = plain->derivatives();
+  reused->output();
+  CHECK(reused->derivatives() == expect);
+  reused->output();
+  reused->in("below") = random_vector(rng, 3);
+  auto fresh_below = driver(false);
+  fresh_below->in("below") = reused->in("below");
+  CHECK(reused->derivatives() == fresh_below->derivatives());
+  // A later call at another time or after the state moved recomputes.
+  reused->in("below") = below;
+  reused->output(0.0);
+  reused->xc += 0.1 * Vector::Ones(x.size());
+  auto moved = driver(false);
+  moved->xc = reused->xc;
+  CHECK(reused->derivatives(0.01) == moved->derivatives(0.01));
+  CHECK(reused->derivatives(0.01) == moved->derivatives(0.01));  // used once, then recomputed
+  // Discrete: update() after output() equals update() alone.
+  auto d_plain = driver(true), d_reused = driver(true);
+  d_plain->update();
+  d_reused->output();
+  d_reused->update();
+  CHECK(d_reused->xd == d_plain->xd);
+}
+
 TEST_CASE("layer precisions accept a number, one per order, the full diagonal, or variances",
           "[ai][layer]") {
   const Eigen::VectorXd per_order = (Eigen::VectorXd(3) << 1, 10, 100).finished();
