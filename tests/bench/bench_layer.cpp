@@ -1,24 +1,29 @@
 // Benchmark: one step of the thesis' hierarchical two-layer controller (top n_x=3,
 // n_y=1, n_v=2; bottom n_x=2, n_y=2, n_a=2) through the block API (two `layer`
-// blocks called as the engine calls them), against a hand-written fixed-size
-// Eigen implementation of the same equations. A step is: outputs of both layers
-// (wired top.down -> bottom.prior, bottom.up -> top.below), their derivatives,
-// and a forward Euler update of every state (the thesis' 500 Hz loop).
-// A third column calls the shared pure functions directly (no block API).
-// Prints a table of medians and spread over repeats, and the ratio.
+// blocks called as the engine calls them), against hand-written Eigen
+// implementations of the same equations, fixed-size and dynamic-size. A step is:
+// outputs of both layers (wired top.down -> bottom.prior, bottom.up -> top.below),
+// their derivatives, and a forward Euler update of every state (the thesis' 500 Hz
+// loop). A further column calls the shared pure functions directly (no block API).
+// Then: the FLOP count of the hand-written step against this core's measured scalar
+// peak, and the cost of stacks of 1..8 layers at orders 0..6 through the block API.
 //
 //   build-*/tests/bench/bench_layer [repeats (default 15)] [steps (default 200000)]
+//                                   [steps per scaling cell (default 40000)]
 // Prints a Markdown section (scripts/bench.sh assembles docs/PERFORMANCE.md).
+#include <emmintrin.h>  // SSE2: part of the baseline x86-64 ISA
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "blocks/ai/layer.hpp"
-
 using namespace aidrive;
 
 namespace {
@@ -42,6 +47,23 @@ Params top_params(int order) {
   return p;
 }
 
+// A layer between the top and the thesis' top layer in a deeper stack: like the
+// thesis' top (n_x=3, n_y=1) with n_v=3 causal states, G_v = I, passed down as the
+// prior of the next 3-state layer.
+Params middle_params(int order) {
+  Params p("middle", "layer");
+  p.set("n_x", Value::number(3));
+  p.set("order", Value::number(order));
+  p.set("tau", Value::number(0.2));
+  p.set("kappa_x", Value::number(1.0));
+  p.set("G_y", Value::matrix(Eigen::RowVector3d(0, 0, 1)));
+  p.set("sigma_y", Value::number(0.1));
+  p.set("n_v", Value::number(3));
+  p.set("kappa_v", Value::number(4.0));
+  p.set("c", Value::number(c_coef));
+  return p;
+}
+
 Params bottom_params(int order) {
   Params p("bottom", "layer");
   p.set("n_x", Value::number(2));
@@ -58,53 +80,82 @@ Params bottom_params(int order) {
 }
 
 // ---------------------------------------------------------------------------
-// The block API path: two Layer blocks with hand-made contexts.
-struct BlockPath {
+// The block API path: a stack of L `layer` blocks with hand-made contexts, called
+// as the engine calls them. Layer 0 is the top; L = 1 is the bottom layer alone,
+// L = 2 the thesis' controller, L > 2 puts L-2 middle layers above the thesis' top.
+// Layer h's down -> layer h+1's prior, layer h+1's up -> layer h's below.
+struct StackPath {
   struct Slot {
     std::unique_ptr<Layer> block;
     std::vector<Vector> u, y;
     std::vector<const Vector*> ptrs;
     Vector x, dx;
+    int prior = -1, below = -1, down = -1, up = -1;
     Context context() const {
       return Context{0.0, std::span<const Vector* const>(ptrs.data(), ptrs.size()),
                      ConstVecMap(x.data(), x.size()), ConstVecMap(nullptr, 0)};
     }
   };
-  Slot top, bottom;
+  std::vector<Slot> layers;
 
-  static Slot make(Params p) {
+  static Slot make(const Params& p, const Vector& y_obs) {
     Slot s;
     s.block = std::make_unique<Layer>(p);
     for (const auto& port : s.block->inputs()) s.u.push_back(Vector::Zero(port.size));
     for (const auto& port : s.block->outputs()) s.y.push_back(Vector::Zero(port.size));
     for (const auto& u : s.u) s.ptrs.push_back(&u);
+    s.prior = s.block->input_index("prior");
+    s.below = s.block->input_index("below");
+    s.down = s.block->output_index("down");
+    s.up = s.block->output_index("up");
+    const int in_y = s.block->input_index("y");
+    if (in_y >= 0) s.u[in_y] = y_obs.head(s.u[in_y].size());  // constant observations
     s.x = Vector::Zero(s.block->continuous_state_size());
     s.dx = s.x;
     s.block->initial_state(VecMap(s.x.data(), s.x.size()), VecMap(nullptr, 0));
     return s;
   }
-  explicit BlockPath(int order)
-      : top(make(top_params(order))), bottom(make(bottom_params(order))) {}
-
-  void step(const Vector& eta, const Vector& y_top, const Vector& y_bottom) {
-    top.u[0] = eta;
-    top.u[1] = y_top;
-    bottom.u[1] = y_bottom;
-    top.block->output(top.context(), top.y);
-    bottom.u[0] = top.y[2];  // top.down -> bottom.prior
-    bottom.block->output(bottom.context(), bottom.y);
-    top.u[2] = bottom.y[3];  // bottom.up -> top.below
-    top.block->derivatives(top.context(), VecMap(top.dx.data(), top.dx.size()));
-    bottom.block->derivatives(bottom.context(), VecMap(bottom.dx.data(), bottom.dx.size()));
-    top.x += h * top.dx;
-    bottom.x += h * bottom.dx;
+  // eta: the prior of the topmost layer; y_top / y_bottom: generalized observations
+  // of the 1-observation layers and of the bottom.
+  StackPath(int n_layers, int order, const Vector& eta, const Vector& y_top,
+            const Vector& y_bottom) {
+    for (int h = 0; h < n_layers; ++h) {
+      const bool bottom = h == n_layers - 1, thesis_top = h == n_layers - 2;
+      layers.push_back(bottom       ? make(bottom_params(order), y_bottom)
+                       : thesis_top ? make(top_params(order), y_top)
+                                    : make(middle_params(order), y_top));
+    }
+    Slot& first = layers.front();
+    first.u[first.prior] = eta.head(first.u[first.prior].size());
   }
-  double checksum() const { return top.x.sum() + bottom.x.sum() + top.y[3][0] + bottom.y[2][0]; }
+
+  void step() {
+    const std::size_t n = layers.size();
+    for (std::size_t h = 0; h < n; ++h) {  // outputs, top down (up is feedthrough of prior)
+      Slot& s = layers[h];
+      if (h > 0) s.u[s.prior] = layers[h - 1].y[layers[h - 1].down];
+      s.block->output(s.context(), s.y);
+    }
+    for (std::size_t h = 0; h + 1 < n; ++h)
+      layers[h].u[layers[h].below] = layers[h + 1].y[layers[h + 1].up];
+    for (Slot& s : layers) s.block->derivatives(s.context(), VecMap(s.dx.data(), s.dx.size()));
+    for (Slot& s : layers) s.x += h * s.dx;
+  }
+  double checksum() const {
+    double sum = 0;
+    for (const Slot& s : layers) sum += s.x.sum();
+    return sum;
+  }
+  bool finite() const {
+    for (const Slot& s : layers)
+      if (!s.x.allFinite()) return false;
+    return true;
+  }
 };
 
 // ---------------------------------------------------------------------------
 // The shared pure functions (blocks/ai/layer_model.hpp) called directly, without
-// the block interface: separates the cost of dynamic sizes from that of the API.
+// the block interface, in the same order as the blocks (errors once per layer).
 struct FunctionPath {
   LayerModel mt, mb;
   LayerWork wt, wb;
@@ -129,8 +180,8 @@ struct FunctionPath {
     layer_errors(mb, xb.head(mb.len(2)), empty, down, y_bottom, wb);
     F_b = layer_free_energy(mb, wb);
     layer_up(mb, wb, up);
-    layer_rhs(mt, xt, eta, y_top, up, wt, dxt);
-    layer_rhs(mb, xb, down, y_bottom, empty, wb, dxb);
+    layer_rhs_from_errors(mt, xt, up, wt, dxt);
+    layer_rhs_from_errors(mb, xb, empty, wb, dxb);
     xt += h * dxt;
     xb += h * dxb;
   }
@@ -232,6 +283,113 @@ struct HandPath {
   }
 };
 
+// The same equations as HandPath with dynamic-size Eigen matrices (MatrixXd, sized
+// once; no allocation in a step): isolates what dynamic sizes cost in Eigen.
+struct HandDynPath {
+  using M = Eigen::MatrixXd;
+  int P;
+  M Gy_t, Gv_t;
+  double tau_t = 0.2, kx_t = 1.0, kv_t = 4.0, piy_t = 10.0;
+  double tau_b = 0.1, kx_b = 0.5, ka_b = 0.1, piy_b = 100.0;
+  M mux_t, muv_t, mux_b;
+  Vector a_b = Vector::Zero(2), down = Vector::Zero(2), up_b = Vector::Zero(2),
+         da = Vector::Zero(2);
+  M ex, ey, ev, xiy, exb, eyb, xiyb, gx, gv, gxb, dmux, dmuv, dmuxb;  // workspace
+  double F_t = 0, F_b = 0;
+
+  explicit HandDynPath(int order) : P(order), Gy_t(1, 3), Gv_t(2, 3) {
+    const int L = P + 1;
+    Gy_t << 0, 0, 1;
+    Gv_t << 1, 0, -b_width / 2, 1, 0, b_width / 2;
+    Gv_t /= r_wheel;
+    for (M* m : {&mux_t, &ex, &gx, &dmux}) *m = M::Zero(3, L);
+    for (M* m : {&muv_t, &ev, &gv, &dmuv, &mux_b, &exb, &eyb, &xiyb, &gxb, &dmuxb})
+      *m = M::Zero(2, L);
+    for (M* m : {&ey, &xiy}) *m = M::Zero(1, L);
+  }
+  // out = D x~ - k g (shift with a zero highest order), out = D^T x~ + x~/tau.
+  void shift_minus(const M& x, double k, const M& g, M& out) const {
+    out.leftCols(P) = x.rightCols(P) - k * g.leftCols(P);
+    out.col(P) = -k * g.col(P);
+  }
+  void shift_t_plus(const M& x, double tau, M& out) const {
+    out.col(0) = x.col(0) / tau;
+    out.rightCols(P) = x.leftCols(P) + x.rightCols(P) / tau;
+  }
+
+  void step(const Vector& eta, const M& y_t, const M& y_b) {
+    // Top outputs.
+    ex.leftCols(P) = mux_t.rightCols(P) + mux_t.leftCols(P) / tau_t;
+    ex.col(P) = mux_t.col(P) / tau_t;
+    ex.col(0) -= eta / tau_t;
+    ey = y_t;
+    ey.noalias() -= Gy_t * mux_t;
+    ev = muv_t;
+    ev.noalias() -= Gv_t * mux_t;
+    xiy = piy_t * ey;  // pi_x = pi_v = 1: xi_x = ex, xi_v = ev
+    F_t = 0.5 * (ex.squaredNorm() + ey.cwiseProduct(xiy).sum() + ev.squaredNorm());
+    down = muv_t.col(0);
+    // Bottom outputs.
+    exb.leftCols(P) = mux_b.rightCols(P) + mux_b.leftCols(P) / tau_b;
+    exb.col(P) = mux_b.col(P) / tau_b;
+    exb.col(0) -= down / tau_b;
+    eyb = y_b - mux_b;
+    xiyb = piy_b * eyb;
+    F_b = 0.5 * (exb.squaredNorm() + eyb.cwiseProduct(xiyb).sum());
+    up_b = -exb.col(0) / tau_b;
+    // Top derivatives.
+    shift_t_plus(ex, tau_t, gx);
+    gx.noalias() -= Gy_t.transpose() * xiy;
+    gx.noalias() -= Gv_t.transpose() * ev;
+    gv = ev;
+    gv.col(0) += c_coef * up_b;
+    shift_minus(mux_t, kx_t, gx, dmux);
+    shift_minus(muv_t, kv_t, gv, dmuv);
+    // Bottom derivatives.
+    shift_t_plus(exb, tau_b, gxb);
+    gxb -= xiyb;
+    shift_minus(mux_b, kx_b, gxb, dmuxb);
+    da = -ka_b * xiyb.col(0);
+    for (int i = 0; i < 2; ++i)
+      if ((a_b[i] >= 1 && da[i] > 0) || (a_b[i] <= -1 && da[i] < 0)) da[i] = 0;
+    mux_t += h * dmux;
+    muv_t += h * dmuv;
+    mux_b += h * dmuxb;
+    a_b += h * da;
+  }
+  double checksum() const {
+    return mux_t.sum() + muv_t.sum() + mux_b.sum() + a_b.sum() + F_t + up_b[0];
+  }
+  Vector top_state() const {
+    Vector x(mux_t.size() + muv_t.size());
+    x << mux_t.reshaped(), muv_t.reshaped();
+    return x;
+  }
+  Vector bottom_state() const {
+    Vector x(mux_b.size() + 2);
+    x << mux_b.reshaped(), a_b;
+    return x;
+  }
+};
+
+// FLOPs of one HandPath step, counted from its equations with L = P+1 orders: every
+// +, -, *, / that the code asks for is 1 (including adding the zero column of a
+// shift, as Eigen does it); negation, copies and comparisons are 0. Top (n_x 3,
+// n_y 1, n_v 2): eps_x 6L+6 (3L div, 3L add, order 0: 3 div, 3 sub), eps_y 6L (G_y
+// 1x3: 5 per order, 1 sub), eps_v 12L, xi_y L, F_t 12L; bottom (n_x 2, n_y 2):
+// eps_x 4L+4, eps_y 2L, xi_y 2L, F_b 8L, up 2; top gradient 24L (D^T + /tau 6L,
+// G_y^T 3L + 3L sub, G_v^T 9L + 3L sub), dF/dmu_v 4, flows 6L + 4L; bottom gradient
+// 6L, flow 4L, action 2; Euler 14L + 4. Of these, 10L + 7 are divisions.
+// Cross-checked by running this step once with an operation-counting scalar type
+// in place of double (same Eigen expressions): 133, 244, 466, 799 at orders 0, 1, 3, 6.
+long hand_flops(int P) {
+  const long L = P + 1;
+  return 111 * L + 22;
+}
+long hand_divisions(int P) {
+  return 10 * (P + 1) + 7;
+}
+
 struct Stats {
   double median, lo, hi;
 };
@@ -240,17 +398,75 @@ Stats stats(std::vector<double> v) {
   return {v[v.size() / 2], v.front(), v.back()};
 }
 
-template <class Step>
-double ns_per_step(long steps, Step&& step) {
-  const auto t0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < steps; ++k) step(k);
-  const auto t1 = std::chrono::steady_clock::now();
-  return std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(steps);
+// CPU time of this thread, ns: on a shared machine, time spent preempted by other
+// processes is not counted (wall-clock time was up to 2x noisier under load ~3.5).
+double thread_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
 }
 
+template <class Step>
+double ns_per_step(long steps, Step&& step) {
+  const double t0 = thread_ns();
+  for (long k = 0; k < steps; ++k) step(k);
+  return (thread_ns() - t0) / static_cast<double>(steps);
+}
+
+// Scalar peak: 12 independent multiply-add chains c = c*m + a (2 FLOPs each per
+// iteration), enough to cover the latency of the multiply and add units. Kept
+// scalar: GCC may not vectorize this function (it would pack the chains in pairs).
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-vectorize", "no-tree-slp-vectorize")))
+#endif
+double
+scalar_chains(long iters, double m, double a) {
+  double c0 = 1.00, c1 = 1.01, c2 = 1.02, c3 = 1.03, c4 = 1.04, c5 = 1.05;
+  double c6 = 1.06, c7 = 1.07, c8 = 1.08, c9 = 1.09, c10 = 1.10, c11 = 1.11;
+#if defined(__clang__)
+#pragma clang loop vectorize(disable) interleave(disable)
+#endif
+  for (long k = 0; k < iters; ++k) {
+    c0 = c0 * m + a, c1 = c1 * m + a, c2 = c2 * m + a, c3 = c3 * m + a;
+    c4 = c4 * m + a, c5 = c5 * m + a, c6 = c6 * m + a, c7 = c7 * m + a;
+    c8 = c8 * m + a, c9 = c9 * m + a, c10 = c10 * m + a, c11 = c11 * m + a;
+  }
+  return c0 + c1 + c2 + c3 + c4 + c5 + c6 + c7 + c8 + c9 + c10 + c11;
+}
+// The same with SSE2 packed pairs (mulpd/addpd): 12 chains of 2 doubles.
+double packed_chains(long iters, double m, double a) {
+  __m128d c[12];
+  for (int i = 0; i < 12; ++i) c[i] = _mm_set_pd(1.0 + 0.01 * i, 1.005 + 0.01 * i);
+  const __m128d mm = _mm_set1_pd(m), aa = _mm_set1_pd(a);
+  for (long k = 0; k < iters; ++k)
+    for (int i = 0; i < 12; ++i) c[i] = _mm_add_pd(_mm_mul_pd(c[i], mm), aa);
+  __m128d s = c[0];
+  for (int i = 1; i < 12; ++i) s = _mm_add_pd(s, c[i]);
+  double out[2];
+  _mm_storeu_pd(out, s);
+  return out[0] + out[1];
+}
+// GFLOP/s of `f`, median (min-max) over repeats.
+template <class F>
+Stats gflops(F f, double flops_per_iter, int repeats, double& sink) {
+  const long iters = 20'000'000;
+  std::vector<double> g;
+  for (int r = 0; r < repeats; ++r) {
+    const double t0 = thread_ns();
+    sink += f(iters, 0.999999, 1e-6);
+    g.push_back(flops_per_iter * static_cast<double>(iters) / (thread_ns() - t0));
+  }
+  return stats(g);
+}
+
+struct Row {
+  int order;
+  Stats block, func, dyn, fixed, ratio, ratio_dyn;
+};
+
 template <int P>
-void bench(long steps, int repeats) {
-  // Inputs: a command and slowly varying generalized observations.
+Row bench(long steps, int repeats) {
+  // Inputs: a command and constant generalized observations.
   const Eigen::Vector3d eta(0.2, 0.0, 0.4);
   Eigen::Matrix<double, 1, P + 1> y_t = Eigen::Matrix<double, 1, P + 1>::Zero();
   Eigen::Matrix<double, 2, P + 1> y_b = Eigen::Matrix<double, 2, P + 1>::Zero();
@@ -258,21 +474,27 @@ void bench(long steps, int repeats) {
   y_b.col(0) << 0.8, 3.0;
   const Vector eta_v = eta, yt_v = Eigen::Map<const Vector>(y_t.data(), P + 1);
   const Vector yb_v = Eigen::Map<const Vector>(y_b.data(), 2 * (P + 1));
+  const Eigen::MatrixXd yt_m = y_t, yb_m = y_b;
 
   // Same equations, same numbers: check before timing.
   {
-    BlockPath blocks(P);
+    StackPath blocks(2, P, eta_v, yt_v, yb_v);
     FunctionPath functions(P);
+    HandDynPath dyn(P);
     HandPath<P> hand;
     for (int k = 0; k < 2000; ++k) {
-      blocks.step(eta_v, yt_v, yb_v);
+      blocks.step();
       functions.step(eta_v, yt_v, yb_v);
+      dyn.step(eta_v, yt_m, yb_m);
       hand.step(eta, y_t, y_b);
     }
-    const double diff = std::max({(blocks.top.x - hand.top_state()).cwiseAbs().maxCoeff(),
-                                  (blocks.bottom.x - hand.bottom_state()).cwiseAbs().maxCoeff(),
-                                  (functions.xt - hand.top_state()).cwiseAbs().maxCoeff(),
-                                  (functions.xb - hand.bottom_state()).cwiseAbs().maxCoeff()});
+    const Vector top = hand.top_state(), bottom = hand.bottom_state();
+    const double diff = std::max({(blocks.layers[0].x - top).cwiseAbs().maxCoeff(),
+                                  (blocks.layers[1].x - bottom).cwiseAbs().maxCoeff(),
+                                  (functions.xt - top).cwiseAbs().maxCoeff(),
+                                  (functions.xb - bottom).cwiseAbs().maxCoeff(),
+                                  (dyn.top_state() - top).cwiseAbs().maxCoeff(),
+                                  (dyn.bottom_state() - bottom).cwiseAbs().maxCoeff()});
     if (!(diff < 1e-9)) {
       fmt::print(stderr, "bench_layer: order {}: the implementations disagree by {:.3g}\n", P,
                  diff);
@@ -280,26 +502,45 @@ void bench(long steps, int repeats) {
     }
   }
 
-  std::vector<double> t_block, t_func, t_hand;
+  std::vector<double> t_block, t_func, t_dyn, t_hand;
   double sink = 0;
-  for (int rep = 0; rep < repeats; ++rep) {  // interleaved, so drifts hit all three alike
-    BlockPath blocks(P);
+  for (int rep = 0; rep < repeats; ++rep) {  // interleaved, so drifts hit all alike
+    StackPath blocks(2, P, eta_v, yt_v, yb_v);
     FunctionPath functions(P);
+    HandDynPath dyn(P);
     HandPath<P> hand;
-    t_block.push_back(ns_per_step(steps, [&](long) { blocks.step(eta_v, yt_v, yb_v); }));
+    t_block.push_back(ns_per_step(steps, [&](long) { blocks.step(); }));
     t_func.push_back(ns_per_step(steps, [&](long) { functions.step(eta_v, yt_v, yb_v); }));
+    t_dyn.push_back(ns_per_step(steps, [&](long) { dyn.step(eta_v, yt_m, yb_m); }));
     t_hand.push_back(ns_per_step(steps, [&](long) { hand.step(eta, y_t, y_b); }));
-    sink += blocks.checksum() + functions.checksum() + hand.checksum();
+    sink += blocks.checksum() + functions.checksum() + dyn.checksum() + hand.checksum();
   }
-  const Stats b = stats(t_block), fn = stats(t_func), f = stats(t_hand);
-  std::vector<double> ratios;
-  for (int i = 0; i < repeats; ++i) ratios.push_back(t_block[i] / t_hand[i]);
-  const Stats q = stats(ratios);
-  fmt::print(
-      "| {} | {:.0f} ({:.0f}-{:.0f}) | {:.0f} ({:.0f}-{:.0f}) | {:.0f} ({:.0f}-{:.0f}) | "
-      "{:.1f} ({:.1f}-{:.1f}) |\n",
-      P, b.median, b.lo, b.hi, fn.median, fn.lo, fn.hi, f.median, f.lo, f.hi, q.median, q.lo, q.hi);
+  std::vector<double> ratios, ratios_dyn;
+  for (int i = 0; i < repeats; ++i) {
+    ratios.push_back(t_block[i] / t_hand[i]);
+    ratios_dyn.push_back(t_dyn[i] / t_hand[i]);
+  }
   if (sink == 12345.678) fmt::print(" ");  // keeps the work observable
+  return {P,
+          stats(t_block),
+          stats(t_func),
+          stats(t_dyn),
+          stats(t_hand),
+          stats(ratios),
+          stats(ratios_dyn)};
+}
+
+std::string load_average() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  double a = 0, b = 0, c = 0;
+  const bool ok = f && std::fscanf(f, "%lf %lf %lf", &a, &b, &c) == 3;
+  if (f) std::fclose(f);
+  return ok ? fmt::format("{:.2f}, {:.2f}, {:.2f}", a, b, c) : std::string("unknown");
+}
+
+std::string cell(const Stats& s, int decimals) {
+  return decimals == 0 ? fmt::format("{:.0f} ({:.0f}-{:.0f})", s.median, s.lo, s.hi)
+                       : fmt::format("{:.1f} ({:.1f}-{:.1f})", s.median, s.lo, s.hi);
 }
 
 }  // namespace
@@ -307,22 +548,139 @@ void bench(long steps, int repeats) {
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::atoi(argv[1]) : 15;
   const long steps = argc > 2 ? std::atol(argv[2]) : 200000;
+  const long table_steps = argc > 3 ? std::atol(argv[3]) : 40000;
   fmt::print("## Active inference: one hierarchical two-layer step (bench_layer)\n\n");
+  const std::string load_start = load_average();
   fmt::print(
       "The thesis' controller sizes (top n_x=3, n_y=1, n_v=2; bottom n_x=2, n_y=2, n_a=2). A step "
       "is both layers' outputs (top.down -> bottom.prior, bottom.up -> top.below), their "
       "derivatives and a forward Euler update of every state at 500 Hz: through the block API "
       "(two `layer` blocks, called as the engine calls them), through the shared functions of "
-      "blocks/ai/layer_model.hpp without the block API, and as a hand-written fixed-size Eigen "
-      "implementation of the same equations in the same binary (checked to agree to 1e-9 before "
-      "timing). ns per step, median (min-max) over {} repeats of {} steps.\n\n",
+      "blocks/ai/layer_model.hpp without the block API, and as hand-written Eigen "
+      "implementations of the same equations with dynamic sizes (MatrixXd, preallocated) and "
+      "with fixed sizes, all in the same binary (checked to agree to 1e-9 before timing). ns "
+      "per step of thread CPU time, median (min-max) over {} interleaved repeats of {} steps; "
+      "ratios per repeat.\n\n",
       repeats, steps);
+  const std::vector<Row> rows = {bench<3>(steps, repeats), bench<6>(steps, repeats)};
   fmt::print(
-      "| order | block API | shared functions, no API | hand-written fixed-size Eigen | "
-      "ratio block API / hand-written |\n");
-  fmt::print("|---:|---:|---:|---:|---:|\n");
-  bench<3>(steps, repeats);
-  bench<6>(steps, repeats);
+      "| order | block API | shared functions, no API | hand-written dynamic-size Eigen | "
+      "hand-written fixed-size Eigen | block API / fixed-size | dynamic-size / fixed-size |\n");
+  fmt::print("|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Row& r : rows)
+    fmt::print("| {} | {} | {} | {} | {} | {} | {} |\n", r.order, cell(r.block, 0), cell(r.func, 0),
+               cell(r.dyn, 0), cell(r.fixed, 0), cell(r.ratio, 1), cell(r.ratio_dyn, 1));
   fmt::print("\n");
+  for (const Row& r : rows) {
+    const double b = r.block.median, fn = r.func.median, d = r.dyn.median, f = r.fixed.median;
+    fmt::print(
+        "Order {}: the block API step takes {:.0f} ns, {:.1f}x the fixed-size hand-written code "
+        "by the ratio of the medians (target 1.5). Its measured decomposition, ratios of the "
+        "medians above: "
+        "dynamic sizes alone, the same hand-written equations with MatrixXd, cost {:.2f}x; the "
+        "layer's shared functions (general loops over one layer's LayerWork vectors, sizes "
+        "from the diagram) are {:.2f}x the dynamic-size hand-written code; the block interface "
+        "(virtual calls, contexts, copying the state outputs mu_x, mu_v, down, action and the "
+        "wired up/down/prior/below every step) adds {:.2f}x. A two-layer step through the "
+        "block API is {:.2f} us, {:.3f} % of one core at the thesis' 500 Hz loop.\n\n",
+        r.order, b, b / f, d / f, fn / d, b / fn, b / 1000, b * 500 / 1e9 * 100);
+  }
+
+  // FLOPs of the hand-written step against the scalar peak of this core.
+  double sink = 0;
+  const Stats scalar = gflops(scalar_chains, 24.0, 7, sink);
+  const Stats packed = gflops(packed_chains, 48.0, 7, sink);
+  fmt::print(
+      "Arithmetic: one hand-written step is 111(P+1) + 22 FLOPs at order P, counted from its "
+      "equations (every +, -, *, / the code asks for, adding zeros of the shift included; "
+      "negations and copies not; cross-checked with an operation-counting scalar type), of "
+      "which 10(P+1) + 7 are divisions. Peak of this core, "
+      "measured in the same binary with 12 independent multiply-add chains (c = c*m + a): "
+      "scalar {:.1f} GFLOP/s ({:.1f}-{:.1f}), SSE2 packed pairs {:.1f} GFLOP/s ({:.1f}-{:.1f}). "
+      "The build has no -march flag, so this is the baseline x86-64 ISA: SSE2, which has no "
+      "FMA instruction (multiply and add are separate mulsd/addsd, mulpd/addpd). Thread CPU "
+      "time, median (min-max) of 7 runs of 20M iterations.\n\n",
+      scalar.median, scalar.lo, scalar.hi, packed.median, packed.lo, packed.hi);
+  fmt::print(
+      "| order | FLOPs per step (divisions) | hand-written fixed-size GFLOP/s | of scalar peak | "
+      "of SSE2 packed peak | block API GFLOP/s | of scalar peak |\n");
+  fmt::print("|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Row& r : rows) {
+    const double f = static_cast<double>(hand_flops(r.order));
+    fmt::print("| {} | {} ({}) | {:.2f} | {:.0f} % | {:.0f} % | {:.2f} | {:.0f} % |\n", r.order,
+               hand_flops(r.order), hand_divisions(r.order), f / r.fixed.median,
+               100 * f / r.fixed.median / scalar.median, 100 * f / r.fixed.median / packed.median,
+               f / r.block.median, 100 * f / r.block.median / scalar.median);
+  }
+  fmt::print("\n");
+
+  // Scaling: stacks of 1..8 layers through the block API at orders 0..6.
+  constexpr int max_layers = 8;
+  const int table_repeats = 7;
+  std::vector<std::vector<std::vector<double>>> runs(max_layers + 1,
+                                                     std::vector<std::vector<double>>(7));
+  bool all_finite = true;
+  for (int rep = 0; rep < table_repeats; ++rep)  // repeats outermost: a disturbance hits
+    for (int L = 1; L <= max_layers; ++L)        // different cells in different repeats
+      for (int P = 0; P <= 6; ++P) {
+        Vector eta = Vector::Zero(3), y_top = Vector::Zero(P + 1),
+               y_bot = Vector::Zero(2 * (P + 1));
+        eta << 0.2, 0.0, 0.4;
+        y_top[0] = 0.35;
+        y_bot.head(2) << 0.8, 3.0;
+        StackPath stack(L, P, eta, y_top, y_bot);
+        runs[L][P].push_back(ns_per_step(table_steps, [&](long) { stack.step(); }));
+        sink += stack.checksum();
+        all_finite = all_finite && stack.finite();
+      }
+  std::vector<std::vector<double>> ns(max_layers + 1, std::vector<double>(7, 0.0));
+  for (int L = 1; L <= max_layers; ++L)
+    for (int P = 0; P <= 6; ++P) ns[L][P] = stats(runs[L][P]).median;
+  fmt::print(
+      "Scaling: a stack of L layers through the block API, stacked as in the thesis (layer h's "
+      "down -> layer h-1's prior, h-1's up -> h's below): L = 1 is the bottom layer alone "
+      "(n_x=2, n_y=2, n_a=2), L = 2 the thesis' controller, each further layer sits on top "
+      "and is like the thesis' top (n_x=3, n_y=1) with n_v=3 (G_v = I). ns per step (outputs, "
+      "derivatives, Euler update of every layer), median of {} interleaved runs of {} "
+      "steps{}.\n\n",
+      table_repeats, table_steps, all_finite ? "" : " (WARNING: some state went non-finite)");
+  fmt::print("| layers L |");
+  for (int P = 0; P <= 6; ++P) fmt::print(" order {} |", P);
+  fmt::print("\n|---:|");
+  for (int P = 0; P <= 6; ++P) fmt::print("---:|");
+  fmt::print("\n");
+  for (int L = 1; L <= max_layers; ++L) {
+    fmt::print("| {} |", L);
+    for (int P = 0; P <= 6; ++P) fmt::print(" {:.0f} |", ns[L][P]);
+    fmt::print("\n");
+  }
+  // Least-squares line ns = a + b L over L = 2..8 (identical layers added), per order.
+  fmt::print("\nFit ns = a + b L over L = 2..{} (every added layer the same), per order:\n\n",
+             max_layers);
+  fmt::print("| order | b: ns per added layer | a | largest deviation from the line |\n");
+  fmt::print("|---:|---:|---:|---:|\n");
+  double worst = 0;
+  for (int P = 0; P <= 6; ++P) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const int n = max_layers - 1;
+    for (int L = 2; L <= max_layers; ++L) {
+      sx += L, sy += ns[L][P], sxx += L * L, sxy += L * ns[L][P];
+    }
+    const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx), a = (sy - b * sx) / n;
+    double dev = 0;
+    for (int L = 2; L <= max_layers; ++L)
+      dev = std::max(dev, std::abs(ns[L][P] - (a + b * L)) / ns[L][P]);
+    worst = std::max(worst, dev);
+    fmt::print("| {} | {:.1f} | {:.1f} | {:.1f} % |\n", P, b, a, 100 * dev);
+  }
+  fmt::print(
+      "\nCost grows {} in L: every point of L = 2..{} lies within {:.1f} % of its order's "
+      "line.\n\n",
+      worst < 0.10 ? "linearly" : "not quite linearly", max_layers, 100 * worst);
+  fmt::print(
+      "Load average (1, 5, 15 min) at the start: {}; at the end: {} (the machine may be "
+      "shared: compare columns of one run, not runs).\n\n",
+      load_start, load_average());
+  if (sink == 12345.678) fmt::print(" ");
   return 0;
 }
