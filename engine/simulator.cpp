@@ -15,6 +15,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/rational.hpp"
+#include "engine/rosenbrock.hpp"
 
 namespace aidrive {
 
@@ -22,8 +23,9 @@ Solver parse_solver(const std::string& name) {
   if (name == "cvode-bdf") return Solver::cvode_bdf;
   if (name == "cvode-adams") return Solver::cvode_adams;
   if (name == "euler") return Solver::euler;
+  if (name == "ros2") return Solver::ros2;
   throw InputError(
-      fmt::format("unknown solver '{}'; expected cvode-bdf, cvode-adams or euler", name));
+      fmt::format("unknown solver '{}'; expected cvode-bdf, cvode-adams, ros2 or euler", name));
 }
 
 std::string solver_name(Solver s) {
@@ -34,6 +36,8 @@ std::string solver_name(Solver s) {
       return "cvode-adams";
     case Solver::euler:
       return "euler";
+    case Solver::ros2:
+      return "ros2";
   }
   return "?";
 }
@@ -65,6 +69,13 @@ struct Simulator::Impl {
 
   // Continuous state.
   Vector xc, dx_euler;
+  std::unique_ptr<Ros2> ros2;  // solver ros2 only
+  Vector f0_jac, f_jac;        // ros2's difference-quotient Jacobian
+  long ros2_steps_since_jacobian = 0;
+  // ros2 forms a new Jacobian every this many steps (a W-method keeps its order
+  // with an old one; the refresh keeps the stiff modes damped as the contact
+  // switches between sticking and sliding).
+  static constexpr long ros2_jacobian_steps = 10;
   SUNContext sun = nullptr;
   N_Vector nv = nullptr, ele = nullptr, ewt = nullptr;
   SUNMatrix jac = nullptr;
@@ -303,6 +314,13 @@ struct Simulator::Impl {
 
   void init_solver() {
     if (d.xc_total == 0 || opt.solver == Solver::euler) return;
+    if (opt.solver == Solver::ros2) {
+      ros2 = std::make_unique<Ros2>(d.xc_total);
+      f0_jac = Vector::Zero(d.xc_total);
+      f_jac = Vector::Zero(d.xc_total);
+      ros2_steps_since_jacobian = ros2_jacobian_steps;  // form one at the first step
+      return;
+    }
     if (SUNContext_Create(nullptr, &sun) != 0) throw RuntimeError("SUNContext_Create failed");
     nv = N_VMake_Serial(d.xc_total, xc.data(), sun);
     ele = N_VNew_Serial(d.xc_total, sun);
@@ -346,9 +364,73 @@ struct Simulator::Impl {
                     culprit.empty() ? "" : "; " + culprit));
   }
 
+  // Forward-difference Jacobian of the whole RHS at (t, y) for ros2, and its
+  // derivative in t (within the interval: held discrete outputs do not move); y is restored.
+  bool ros2_jacobian(double t, double h, Vector& y) {
+    if (rhs(t, y.data(), f0_jac.data()) != 0) return false;
+    const double dt = 1e-3 * h;
+    if (rhs(t + dt, y.data(), f_jac.data()) != 0) return false;
+    ros2->time_derivative() = (f_jac - f0_jac) / dt;
+    Eigen::MatrixXd& J = ros2->jacobian();
+    const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
+    for (Eigen::Index j = 0; j < y.size(); ++j) {
+      const double yj = y[j];
+      const double inc = srur * std::max(std::abs(yj), 1e-5);
+      y[j] += inc;
+      const int flag = rhs(t, y.data(), f_jac.data());
+      y[j] = yj;
+      if (flag != 0) return false;
+      J.col(j) = (f_jac - f0_jac) / inc;
+    }
+    ++stats.jacobians;
+    return true;
+  }
+
+  void integrate_ros2(double t0, double span) {
+    auto steps = static_cast<long>(std::ceil(span / opt.step - 1e-9));
+    steps = std::max(1L, steps);
+    const double h = span / static_cast<double>(steps);
+    auto f = [this](double t, const Vector& y, Vector& dy) {
+      return rhs(t, y.data(), dy.data()) == 0;
+    };
+    for (long k = 0; k < steps; ++k) {
+      const double t = t0 + h * static_cast<double>(k);
+      bool ok = true;
+      if (ros2_steps_since_jacobian >= ros2_jacobian_steps) {
+        ok = ros2_jacobian(t, h, xc);
+        ros2_steps_since_jacobian = 0;
+      }
+      ok = ok && ros2->step(t, h, xc, f);
+      if (!ok)
+        throw RuntimeError(fmt::format("solver ros2 failed at t = {} s: {}", t, bad_derivative));
+      ++ros2_steps_since_jacobian;
+      ++stats.solver_steps;
+    }
+  }
+
+  void collect_solver_counters() {
+    if (ros2) stats.linear_setups = ros2->factorisations;
+    if (!cvode) return;
+    long steps = 0, jacs = 0, setups = 0, etf = 0, ncf = 0;
+    CVodeGetNumSteps(cvode, &steps);
+    CVodeGetNumJacEvals(cvode, &jacs);
+    CVodeGetNumLinSolvSetups(cvode, &setups);
+    CVodeGetNumErrTestFails(cvode, &etf);
+    CVodeGetNumNonlinSolvConvFails(cvode, &ncf);
+    stats.solver_steps += steps;
+    stats.jacobians += jacs;
+    stats.linear_setups += setups;
+    stats.error_test_fails += etf;
+    stats.convergence_fails += ncf;
+  }
+
   // `span` is t1 - t0 computed exactly from ticks where the caller knows it.
   void integrate(double t0, double t1, bool reinit, double span) {
     if (d.xc_total == 0 || t1 <= t0) return;
+    if (opt.solver == Solver::ros2) {
+      integrate_ros2(t0, span);
+      return;
+    }
     if (opt.solver == Solver::euler) {
       auto steps = static_cast<long>(std::ceil(span / opt.step - 1e-9));
       steps = std::max(1L, steps);
@@ -362,6 +444,7 @@ struct Simulator::Impl {
       return;
     }
     if (reinit) {
+      collect_solver_counters();  // CVodeReInit zeroes them
       check_cvode(CVodeReInit(cvode, t0, nv), t0);
       ++stats.solver_restarts;
     }
@@ -437,9 +520,10 @@ Simulator::Simulator(Diagram& diagram, SimOptions options)
   if (!(options.duration > 0) || !std::isfinite(options.duration))
     throw InputError(
         fmt::format("time.duration must be positive and finite, got {}", options.duration));
-  if (options.solver == Solver::euler && !(options.step > 0))
+  const bool fixed_step = options.solver == Solver::euler || options.solver == Solver::ros2;
+  if (fixed_step && !(options.step > 0))
     throw InputError(fmt::format("time.step must be positive, got {}", options.step));
-  if (options.solver == Solver::euler && !(options.duration / options.step < Impl::max_ticks))
+  if (fixed_step && !(options.duration / options.step < Impl::max_ticks))
     throw InputError(fmt::format("time.step = {} s is too small for time.duration = {} s",
                                  options.step, options.duration));
   impl_->rebuild_timebase(100.0);
@@ -507,6 +591,7 @@ RunStats Simulator::run() {
   auto wall_start = std::chrono::steady_clock::now();
 
   auto stop_all = [&](bool normal) {
+    I.collect_solver_counters();
     for (auto& slot : I.d.slots) {
       try {
         slot.block->finish(normal);

@@ -82,6 +82,12 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, std::
         "sample hits, {} solver restarts\n",
         d.name, stats.t_end, wall_s, stats.t_end / std::max(wall_s, 1e-9), stats.sample_hits,
         stats.solver_restarts);
+    if (stats.solver_steps > 0)
+      std::cout << fmt::format(
+          "solver: {} steps, {} RHS evaluations, {} Jacobians, {} LU factorisations, {} error-test "
+          "and {} convergence failures\n",
+          stats.solver_steps, stats.rhs_evals, stats.jacobians, stats.linear_setups,
+          stats.error_test_fails, stats.convergence_fails);
     if (stats.overruns > 0 || d.time.wall_clock)
       std::cout << fmt::format("wall clock: {} overruns, max lateness {:.3f} ms\n", stats.overruns,
                                stats.max_lateness * 1e3);
@@ -114,11 +120,12 @@ int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
   const Diagram& g = *d.diagram;
   std::cout << fmt::format("diagram '{}' ({}): {} blocks, {} continuous states\n", d.name, file,
                            g.slots.size(), g.xc_total);
-  std::cout << fmt::format(
-      "time: duration {} s, solver {}{}, {} clock\n", d.time.duration, solver_name(d.time.solver),
-      d.time.solver == Solver::euler ? fmt::format(" (step {} s)", d.time.step)
-                                     : fmt::format(" (rtol {}, atol {})", d.time.rtol, d.time.atol),
-      d.time.wall_clock ? "wall" : "simulated");
+  std::cout << fmt::format("time: duration {} s, solver {}{}, {} clock\n", d.time.duration,
+                           solver_name(d.time.solver),
+                           d.time.solver == Solver::euler || d.time.solver == Solver::ros2
+                               ? fmt::format(" (step {} s)", d.time.step)
+                               : fmt::format(" (rtol {}, atol {})", d.time.rtol, d.time.atol),
+                           d.time.wall_clock ? "wall" : "simulated");
   std::cout << "blocks (execution order):\n";
   for (int s : g.order) {
     const auto& slot = g.slots[s];

@@ -72,7 +72,7 @@ TEST_CASE("a multi-rate closed loop allocates nothing on the heap after start-up
     WARN("allocation counting needs glibc without a sanitizer; not checked in this build");
     return;
   }
-  for (const char* solver : {"cvode-bdf", "cvode-adams", "euler"}) {
+  for (const char* solver : {"cvode-bdf", "cvode-adams", "euler", "ros2"}) {
     INFO(solver);
     std::string yaml = mixed;
     yaml.replace(yaml.find("SOLVER"), 6, solver);

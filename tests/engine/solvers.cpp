@@ -93,3 +93,53 @@ log: {rate: 10, signals: [x.out]}
 )");
   CHECK(r.log.column("x.out[0]").back() == Approx(1 - 0.3333).epsilon(1e-9));
 }
+
+namespace {
+// Largest error of ros2 at `step` against the matrix exponential on the damped system.
+double ros2_error(double step) {
+  std::string yaml = with_solver("ros2");
+  yaml.replace(yaml.find("rtol"), 0, fmt::format("step: {}, ", step));
+  auto r = run_yaml(yaml);
+  Eigen::Matrix2d A;
+  A << 0, 1, -4, -0.4;
+  const Eigen::Vector2d x0(1, 0.5);
+  double worst = 0;
+  for (std::size_t k = 0; k < r.log.rows(); ++k) {
+    Eigen::Matrix2d At = A * r.log.t()[k];
+    Eigen::Vector2d exact = At.exp() * x0;
+    Eigen::Vector2d got(r.log.column("sys.out[0]")[k], r.log.column("sys.out[1]")[k]);
+    worst = std::max(worst, (got - exact).norm());
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("ros2 converges with order 2 on the damped 2-state system", "[engine][solver]") {
+  const double e1 = ros2_error(0.01), e2 = ros2_error(0.005), e3 = ros2_error(0.0025);
+  INFO("errors " << e1 << " " << e2 << " " << e3);
+  CHECK(e1 < 1e-2);
+  CHECK(e1 / e2 == Approx(4).margin(0.6));  // halving the step quarters the error
+  CHECK(e2 / e3 == Approx(4).margin(0.6));
+}
+
+TEST_CASE("ros2 steps over a stiff mode that forward Euler cannot", "[engine][solver]") {
+  // x' = -1e5 (x - u), u a slow sine: the stiff mode decays 100 times faster
+  // than a 1 ms step; an explicit method at that step explodes.
+  const char* stiff = R"(
+time: {duration: 2.0, solver: SOLVER, step: 0.001}
+blocks:
+  u:   {type: sine, amplitude: 1, frequency: 0.5}
+  sys: {type: state_space, A: [[-1.0e5]], B: [[1.0e5]], C: [[1]], initial: [0]}
+wires: [u.out -> sys.in]
+log: {rate: 10, signals: [sys.out, u.out]}
+)";
+  std::string yaml = stiff;
+  yaml.replace(yaml.find("SOLVER"), 6, "ros2");
+  auto r = run_yaml(yaml);
+  REQUIRE(r.log.rows() == 21);
+  for (std::size_t k = 1; k < r.log.rows(); ++k)  // x tracks u within the lag 1e-5 s
+    CHECK(r.log.column("sys.out[0]")[k] == Approx(r.log.column("u.out[0]")[k]).margin(1e-3));
+  std::string explicit_yaml = stiff;
+  explicit_yaml.replace(explicit_yaml.find("SOLVER"), 6, "euler");
+  CHECK_THROWS_WITH(run_yaml(explicit_yaml), Catch::Contains("finite"));  // it diverges
+}

@@ -1,0 +1,142 @@
+// Closed-loop real-time factor of the thesis' 8 experiments (tables 3.1 / 7.1:
+// non-hierarchical and hierarchical controller, pivot and circle, on the box and
+// on the ground), each with the 500 Hz discrete controller loop (the thesis'
+// forward Euler, tuning/loop_500hz.yaml) and with continuous beliefs integrated
+// by CVODE together with the plant (tuning/loop_continuous.yaml). The diagrams
+// are the shipped ones (diagrams/nonhierarchical.yaml, diagrams/hierarchical.yaml)
+// with the overrides of diagrams/experiments/thesis_experiments.yaml, no log.
+//
+//   bench_closed_loop [repetitions (default 3)] [duration s (default 6, the experiments')]
+//
+// Prints a Markdown section (scripts/bench.sh assembles docs/PERFORMANCE.md):
+// per case the median CPU time of this process over the repetitions (the
+// figure to compare on a shared machine), the real-time factor simulated / CPU,
+// the wall figure, and the solver's counters of one run.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "blocks/ai/register.hpp"
+#include "blocks/generic/register.hpp"
+#include "engine/loader.hpp"
+#include "engine/simulator.hpp"
+#include "plant/register.hpp"
+
+namespace {
+
+using namespace aidrive;
+
+struct Experiment {
+  std::string name, diagram;           // diagram file under diagrams/
+  std::vector<std::string> layers;     // the layer blocks whose loop is switched
+  std::vector<std::string> overrides;  // as in thesis_experiments.yaml
+};
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
+  const double duration = argc > 2 ? std::atof(argv[2]) : 6.0;
+  const auto diagrams =
+      (std::filesystem::path(__FILE__).parent_path() / "../../diagrams").lexically_normal();
+  Registry registry;
+  register_generic_blocks(registry);
+  register_ai_blocks(registry);
+  register_plant_blocks(registry);
+
+  const std::vector<std::string> nh = {"aic"}, h = {"top", "bottom"};
+  const std::string pivot = "cmd.after=[0,0,0.4]", box = "plant.on_box=true";
+  const std::vector<Experiment> experiments = {
+      {"nh-1 pivot, box", "nonhierarchical.yaml", nh, {pivot, box}},
+      {"nh-2 circle, box", "nonhierarchical.yaml", nh, {box}},
+      {"nh-3 pivot, ground", "nonhierarchical.yaml", nh, {pivot}},
+      {"nh-4 circle, ground", "nonhierarchical.yaml", nh, {}},
+      {"h-1 pivot, box", "hierarchical.yaml", h, {pivot, box}},
+      {"h-2 circle, box", "hierarchical.yaml", h, {box}},
+      {"h-3 pivot, ground", "hierarchical.yaml", h, {pivot}},
+      {"h-4 circle, ground", "hierarchical.yaml", h, {}},
+  };
+  struct Loop {
+    std::string name, include, solver;  // solver "" = the diagram's (cvode-bdf)
+  };
+  const std::vector<Loop> loops = {
+      {"500 Hz discrete, CVODE", "tuning/loop_500hz.yaml", ""},
+      {"500 Hz discrete, ros2 0.5 ms", "tuning/loop_500hz.yaml", "ros2"},
+      {"continuous, CVODE", "tuning/loop_continuous.yaml", ""},
+  };
+
+  fmt::print("## Closed loop: the thesis' 8 experiments (bench_closed_loop)\n\n");
+  fmt::print(
+      "Each experiment of diagrams/experiments/thesis_experiments.yaml (the shipped diagrams with "
+      "the study's overrides, sensor noise on), {} s simulated, no log, the plant and any "
+      "continuous beliefs integrated by CVODE BDF (rtol 1e-6, atol 1e-8, the diagrams' own "
+      "settings). The controller either runs its 500 Hz forward Euler loop "
+      "(tuning/loop_500hz.yaml, the thesis' setting and the diagrams' default) or has continuous "
+      "beliefs integrated together with the plant (tuning/loop_continuous.yaml). The 500 Hz loop "
+      "also runs with the plant under `time.solver: ros2, time.step: 0.0005` (the fixed-step "
+      "Rosenbrock-W method: no restarts at the hits; its logs agree with CVODE's to 0.13 % of "
+      "each signal's range on these diagrams, see docs/engine.md). Median of {} "
+      "runs; RTF = simulated time / CPU time of this process (one core); wall in brackets. "
+      "Solver counters of one run: restarts, steps, RHS evaluations (those of the "
+      "finite-difference Jacobians included), Jacobians, LU factorisations.\n\n",
+      duration, repetitions);
+  fmt::print(
+      "| experiment | loop | CPU [s] | RTF CPU (wall) | restarts | steps | RHS evals | Jacobians "
+      "| LU |\n");
+  fmt::print("|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  double worst = 1e300;
+  std::string worst_case;
+  for (const Loop& loop : loops) {
+    for (const Experiment& e : experiments) {
+      std::vector<Override> overrides;
+      for (const auto& o : e.overrides) overrides.push_back(parse_override(o));
+      for (const auto& layer : e.layers)
+        overrides.push_back(parse_override(layer + ".include=" + loop.include));
+      if (!loop.solver.empty()) {
+        overrides.push_back(parse_override("time.solver=" + loop.solver));
+        overrides.push_back(parse_override("time.step=0.0005"));
+      }
+      overrides.push_back(parse_override(fmt::format("time.duration={}", duration)));
+      std::vector<double> walls, cpus;
+      RunStats stats;
+      for (int r = 0; r < repetitions; ++r) {
+        LoadedDiagram d = load_diagram_file((diagrams / e.diagram).string(), registry, overrides);
+        Simulator sim(*d.diagram, d.time);
+        sim.set_log(nullptr, LogSpec{});
+        const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpu_seconds();
+        stats = sim.run();
+        cpus.push_back(cpu_seconds() - c0);
+        walls.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+      const double cpu = median(cpus), wall = median(walls);
+      if (duration / cpu < worst) {
+        worst = duration / cpu;
+        worst_case = e.name + ", " + loop.name;
+      }
+      fmt::print("| {} | {} | {:.3f} | {:.0f} ({:.0f}) | {} | {} | {} | {} | {} |\n", e.name,
+                 loop.name, cpu, duration / cpu, duration / wall, stats.solver_restarts,
+                 stats.solver_steps, stats.rhs_evals, stats.jacobians, stats.linear_setups);
+    }
+  }
+  fmt::print("\nSlowest: {}, {:.0f}x real time on one core (target: at least 50x).\n\n", worst_case,
+             worst);
+  return 0;
+}
