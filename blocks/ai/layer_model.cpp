@@ -449,10 +449,9 @@ void layer_flow(const LayerModel& m, const LayerWork& w, const gc::CRef& mu_x, c
       out[i] = mu[i + n] - kappa * grad[i];                         // D mu~ - kappa dF/dmu~
     for (int i = len - n; i < len; ++i) out[i] = -kappa * grad[i];  // mu^(p+1) = 0
   };
-  flow(m.n_x, m.len(m.n_x), m.kappa_x, mu_x.data(), w.dF_dmu_x.data(),
-       dmu_x.data());  // eq. 2.13, 5.5
-  if (m.n_v > 0)
-    flow(m.n_v, m.len(m.n_v), m.kappa_v, mu_v.data(), w.dF_dmu_v.data(), dmu_v.data());  // eq. 6.1
+  // mu_x~' = D mu_x~ - kappa_x dF/dmu_x~ (eq. 2.13, 5.5); mu_v~' likewise (eq. 5.4, 6.1)
+  flow(m.n_x, m.len(m.n_x), m.kappa_x, mu_x.data(), w.dF_dmu_x.data(), dmu_x.data());
+  if (m.n_v > 0) flow(m.n_v, m.len(m.n_v), m.kappa_v, mu_v.data(), w.dF_dmu_v.data(), dmu_v.data());
   for (int i = 0; i < m.n_a; ++i) {
     const double rate = -m.kappa_a * w.dF_da[i];  // eq. 2.14
     const bool held = (a[i] >= m.a_max[i] && rate > 0) || (a[i] <= m.a_min[i] && rate < 0);
