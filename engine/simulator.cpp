@@ -79,6 +79,10 @@ struct Simulator::Impl {
   SUNContext sun = nullptr;
   N_Vector nv = nullptr, ele = nullptr, ewt = nullptr;
   SUNMatrix jac = nullptr;
+  Eigen::MatrixXd jac_copy;                   // the last Jacobian formed, df/dx
+  bool jac_saved = false, jac_given = false;  // jac_given: one already handed out since the restart
+  int restarts_since_jacobian = 0;
+  static constexpr int cvode_jacobian_restarts = 4;  // ~50 steps: CVODE's own reuse limit
   SUNLinearSolver ls = nullptr;
   void* cvode = nullptr;
   std::exception_ptr rhs_error;
@@ -273,6 +277,21 @@ struct Simulator::Impl {
   // Dense difference-quotient Jacobian, as CVODE's own (cvLsDenseDQJac) but
   // with preallocated work space: CVODE's allocates a vector on every call.
   int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, N_Vector tmp) {
+    const Eigen::Index n = d.xc_total;
+    Eigen::Map<Eigen::MatrixXd> Jm(SM_DATA_D(J), n, n);
+    // Right after a restart CVODE always asks for a new Jacobian. A discrete
+    // input that jumped barely changes df/dx, so the last one is handed back
+    // (at most cvode_jacobian_restarts times in a row, and never twice in one
+    // interval: if Newton then fails, CVODE asks again and gets a fresh one).
+    long steps = 0;
+    CVodeGetNumSteps(cvode, &steps);
+    if (steps == 0 && jac_saved && !jac_given &&
+        restarts_since_jacobian < cvode_jacobian_restarts) {
+      Jm = jac_copy;
+      jac_given = true;
+      ++restarts_since_jacobian;
+      return 0;
+    }
     double* yd = N_VGetArrayPointer(y);
     const double* fyd = N_VGetArrayPointer(fy);
     double* ft = N_VGetArrayPointer(tmp);
@@ -294,6 +313,11 @@ struct Simulator::Impl {
       double* col = SM_COLUMN_D(J, j);
       for (int i = 0; i < d.xc_total; ++i) col[i] = (ft[i] - fyd[i]) / inc;
     }
+    jac_copy = Jm;
+    jac_saved = true;
+    jac_given = true;  // this interval has its fresh one
+    restarts_since_jacobian = 0;
+    ++stats.jacobians;
     return 0;
   }
 
@@ -334,6 +358,7 @@ struct Simulator::Impl {
     CVodeSetMaxNumSteps(cvode, 100000);
     if (opt.max_step > 0) CVodeSetMaxStep(cvode, opt.max_step);
     jac = SUNDenseMatrix(d.xc_total, d.xc_total, sun);
+    jac_copy = Eigen::MatrixXd::Zero(d.xc_total, d.xc_total);
     ls = SUNLinSol_Dense(nv, jac, sun);
     check_cvode(CVodeSetLinearSolver(cvode, ls, jac), 0.0);
     check_cvode(CVodeSetJacFn(cvode, &Impl::cvode_jacobian), 0.0);
@@ -411,14 +436,12 @@ struct Simulator::Impl {
   void collect_solver_counters() {
     if (ros2) stats.linear_setups = ros2->factorisations;
     if (!cvode) return;
-    long steps = 0, jacs = 0, setups = 0, etf = 0, ncf = 0;
+    long steps = 0, setups = 0, etf = 0, ncf = 0;
     CVodeGetNumSteps(cvode, &steps);
-    CVodeGetNumJacEvals(cvode, &jacs);
     CVodeGetNumLinSolvSetups(cvode, &setups);
     CVodeGetNumErrTestFails(cvode, &etf);
     CVodeGetNumNonlinSolvConvFails(cvode, &ncf);
     stats.solver_steps += steps;
-    stats.jacobians += jacs;
     stats.linear_setups += setups;
     stats.error_test_fails += etf;
     stats.convergence_fails += ncf;
@@ -446,6 +469,7 @@ struct Simulator::Impl {
     if (reinit) {
       collect_solver_counters();  // CVodeReInit zeroes them
       check_cvode(CVodeReInit(cvode, t0, nv), t0);
+      jac_given = false;
       ++stats.solver_restarts;
     }
     check_cvode(CVodeSetStopTime(cvode, t1), t0);

@@ -33,7 +33,9 @@ TEST_CASE("ros2 at 0.5 ms reproduces the CVODE logs of both thesis controllers",
     const auto ros2 = run_file(file, {"time.solver=ros2", "time.step=0.0005"});
     CHECK(cvode.stats.solver_restarts > 2000);  // CVODE restarts at every 500 Hz hit or more
     CHECK(ros2.stats.solver_restarts == 0);
-    CHECK(ros2.stats.rhs_evals * 2 < cvode.stats.rhs_evals);
+    // Where CVODE's time goes after each restart: many small steps and LU factorisations.
+    CHECK(ros2.stats.solver_steps * 3 < cvode.stats.solver_steps);
+    CHECK(ros2.stats.linear_setups * 4 < cvode.stats.linear_setups);
     REQUIRE(cvode.log.columns() == ros2.log.columns());
     REQUIRE(cvode.log.rows() == ros2.log.rows());
     for (const auto& name : cvode.log.columns()) {
