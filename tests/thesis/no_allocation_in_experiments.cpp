@@ -1,0 +1,68 @@
+// Issue: no heap allocation in any simulation step after the build, checked with
+// a counting allocator over whole thesis experiments: both shipped controllers,
+// on the ground (pivot, with sensor noise), with the 500 Hz loop under CVODE and
+// ros2 and with continuous beliefs, each for its full 6 s.
+#include <catch2/catch.hpp>
+#include <optional>
+
+#include "engine/loader.hpp"
+#include "tests/support/alloc_counter.hpp"
+#include "tests/support/sim_helpers.hpp"
+
+using namespace aidrive;
+
+namespace {
+// Counts from the second logged row (CVODE sets up its linear solver on its
+// first step, a one-time start-up cost) to the last.
+class CountingSink : public LogSink {
+ public:
+  void header(const std::vector<std::string>&) override {}
+  void row(double, const std::vector<double>&) override {
+    if (rows_ == 1) counter_.emplace();
+    if (counter_) last_ = counter_->count();
+    ++rows_;
+  }
+  void flush() override {}
+  long allocations() const { return last_; }
+  long rows() const { return rows_; }
+
+ private:
+  std::optional<test::AllocationCounter> counter_;
+  long last_ = 0, rows_ = 0;
+};
+}  // namespace
+
+TEST_CASE("the thesis experiments allocate nothing on the heap after start-up",
+          "[thesis][allocation]") {
+  if (!test::allocation_counting_available()) {
+    WARN("allocation counting needs glibc without a sanitizer; not checked in this build");
+    return;
+  }
+  struct Case {
+    const char* file;
+    std::vector<const char*> layers;
+  };
+  for (const Case& c : {Case{"diagrams/hierarchical.yaml", {"top", "bottom"}},
+                        Case{"diagrams/nonhierarchical.yaml", {"aic"}}}) {
+    for (const char* loop : {"500hz", "500hz-ros2", "continuous"}) {
+      INFO(c.file << ", loop " << loop);
+      std::vector<Override> sets = {parse_override("cmd.after=[0,0,0.4]")};
+      const std::string include = std::string(loop) == "continuous" ? "continuous" : "500hz";
+      for (const char* layer : c.layers)
+        sets.push_back(
+            parse_override(std::string(layer) + ".include=tuning/loop_" + include + ".yaml"));
+      if (std::string(loop) == "500hz-ros2") {
+        sets.push_back(parse_override("time.solver=ros2"));
+        sets.push_back(parse_override("time.step=0.0005"));
+      }
+      LoadedDiagram d = load_diagram_file(test::source_path(c.file), test::all_blocks(), sets);
+      CountingSink sink;
+      Simulator sim(*d.diagram, d.time);
+      sim.set_log(&sink, d.log);
+      const RunStats stats = sim.run();
+      CHECK(stats.completed);
+      CHECK(sink.rows() > 1000);
+      CHECK(sink.allocations() == 0);
+    }
+  }
+}
