@@ -1,10 +1,10 @@
 // Real-time factor of the simulated Jackal alone: 20 s of driving on the ground
 // in a circle, integrated with CVODE BDF, in each control mode.
 //   bench_plant [repetitions (default 5)] [duration s (default 20)]
-// Prints, per case, the median wall and CPU (this process) times over the
-// repetitions, the real-time factors (simulated / wall, simulated / CPU: the
-// CPU figure is the one to compare on a shared, loaded machine), and the
-// solver statistics of one run.
+// Prints a Markdown section (scripts/bench.sh assembles docs/PERFORMANCE.md):
+// per case the median wall and CPU (this process) times over the repetitions,
+// the real-time factors (simulated / wall, simulated / CPU: the CPU figure is
+// the one to compare on a shared, loaded machine), and the solver counters of one run.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -25,19 +25,20 @@ using namespace aidrive;
 
 struct Case {
   std::string name, mode, command, extra;
+  std::string solver = "cvode-bdf, rtol: 1.0e-6, atol: 1.0e-8";
 };
 
 std::string diagram(const Case& c, double duration, const std::string& jackal_yaml) {
   return fmt::format(R"(
 diagram: bench-plant
-time: {{duration: {}, solver: cvode-bdf, rtol: 1.0e-6, atol: 1.0e-8}}
+time: {{duration: {}, solver: {}}}
 blocks:
   cmd: {{type: constant, value: {}}}
   plant: {{type: jackal_sim, include: {}, mode: {}{}}}
 wires:
   - cmd.out -> plant.command
 )",
-                     duration, c.command, jackal_yaml, c.mode, c.extra);
+                     duration, c.solver, c.command, jackal_yaml, c.mode, c.extra);
 }
 
 double cpu_seconds() {
@@ -71,13 +72,21 @@ int main(int argc, char** argv) {
       {"velocity circle, MCU 1 kHz", "velocity", "[0.894, 3.188]", ""},
       {"velocity circle, MCU 250 Hz", "velocity", "[0.894, 3.188]", ", mcu_rate: 250"},
       {"twist circle, MCU 1 kHz", "twist", "[0.2, 0.4]", ""},
+      {"velocity circle, MCU 1 kHz, ros2 0.5 ms", "velocity", "[0.894, 3.188]", "",
+       "ros2, step: 0.0005"},
   };
+  fmt::print("## Plant alone: the simulated Jackal (bench_plant)\n\n");
   fmt::print(
-      "bench_plant: {} s of simulated driving on the ground, CVODE BDF rtol 1e-6 atol 1e-8, "
-      "median of {} runs\n",
+      "{} s of driving on the ground in the thesis' circle, no controller, CVODE BDF (rtol 1e-6, "
+      "atol 1e-8; the last row: the fixed-step ros2 solver), no log, in each control mode; median "
+      "of {} runs. RTF = simulated time / time; "
+      "the CPU figure (this process) is the one to compare on a shared machine.\n\n",
       duration, repetitions);
-  fmt::print("{:<30} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>10}\n", "case", "wall [s]", "RTF wall",
-             "CPU [s]", "RTF CPU", "restarts", "RHS evals", "RHS/sim s");
+  fmt::print(
+      "| case | wall [s] | RTF wall | CPU [s] | RTF CPU | restarts | steps | RHS evals | Jacobians "
+      "| "
+      "LU |\n");
+  fmt::print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Case& c : cases) {
     std::vector<double> walls, cpus;
     RunStats stats;
@@ -92,9 +101,10 @@ int main(int argc, char** argv) {
       walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     const double wall = median(walls), cpu = median(cpus);
-    fmt::print("{:<30} {:>9.3f} {:>9.1f} {:>9.3f} {:>9.1f} {:>9} {:>10} {:>10.0f}\n", c.name, wall,
-               duration / wall, cpu, duration / cpu, stats.solver_restarts, stats.rhs_evals,
-               stats.rhs_evals / duration);
+    fmt::print("| {} | {:.3f} | {:.0f} | {:.3f} | {:.0f} | {} | {} | {} | {} | {} |\n", c.name,
+               wall, duration / wall, cpu, duration / cpu, stats.solver_restarts,
+               stats.solver_steps, stats.rhs_evals, stats.jacobians, stats.linear_setups);
   }
+  fmt::print("\n");
   return 0;
 }
