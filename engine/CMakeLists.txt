@@ -1,11 +1,11 @@
 # The engine: block contract, diagram building, simulation, loading, logging.
 # Knows nothing of active inference or of the Jackal.
 add_library(aidrive_engine
-  block.cpp params.cpp registry.cpp diagram.cpp simulator.cpp rational.cpp
+  block.cpp params.cpp registry.cpp diagram.cpp simulator.cpp eigen_linear_solver.cpp rational.cpp
   csv_log.cpp loader.cpp)
 target_include_directories(aidrive_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(aidrive_engine PRIVATE ${AIDRIVE_WARNINGS})
 target_link_libraries(aidrive_engine
   PUBLIC Eigen3::Eigen fmt::fmt
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixdense_shared yaml-cpp)

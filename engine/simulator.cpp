@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <chrono>
@@ -13,6 +12,7 @@
 #include <exception>
 #include <thread>
 
+#include "engine/eigen_linear_solver.hpp"
 #include "engine/errors.hpp"
 #include "engine/rational.hpp"
 #include "engine/rosenbrock.hpp"
@@ -358,8 +358,10 @@ struct Simulator::Impl {
     CVodeSetMaxNumSteps(cvode, 100000);
     if (opt.max_step > 0) CVodeSetMaxStep(cvode, opt.max_step);
     jac = SUNDenseMatrix(d.xc_total, d.xc_total, sun);
+    use_fast_dense_ops(jac);
     jac_copy = Eigen::MatrixXd::Zero(d.xc_total, d.xc_total);
-    ls = SUNLinSol_Dense(nv, jac, sun);
+    ls = eigen_dense_linear_solver(sun, d.xc_total);
+    if (!ls) throw RuntimeError("could not create the linear solver");
     check_cvode(CVodeSetLinearSolver(cvode, ls, jac), 0.0);
     check_cvode(CVodeSetJacFn(cvode, &Impl::cvode_jacobian), 0.0);
   }
