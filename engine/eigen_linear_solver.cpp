@@ -86,11 +86,19 @@ int scale_add_identity(sunrealtype c, SUNMatrix A) {
   return SUNMAT_SUCCESS;
 }
 
+// A clone (CVODE keeps the Jacobian in one) with the same fast operations.
+SUNMatrix clone_dense(SUNMatrix A) {
+  SUNMatrix B = SUNMatClone_Dense(A);
+  if (B) use_fast_dense_ops(B);
+  return B;
+}
+
 }  // namespace
 
 void use_fast_dense_ops(SUNMatrix A) {
   A->ops->copy = copy_dense;
   A->ops->scaleaddi = scale_add_identity;
+  A->ops->clone = clone_dense;
 }
 
 SUNLinearSolver eigen_dense_linear_solver(SUNContext sun, long n) {
