@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
       "(tuning/loop_500hz.yaml, the thesis' setting and the diagrams' default) or has continuous "
       "beliefs integrated together with the plant (tuning/loop_continuous.yaml). The 500 Hz loop "
       "also runs with the plant under `time.solver: ros2, time.step: 0.0005` (the fixed-step "
-      "Rosenbrock-W method: no restarts at the hits; its logs agree with CVODE's to 0.13 % of "
+      "Rosenbrock-W method: no restarts at the hits; its logs agree with CVODE's to 0.25 % of "
       "each signal's range on these diagrams, see docs/engine.md). Median of {} "
       "runs; RTF = simulated time / CPU time of this process (one core); wall in brackets. "
       "Solver counters of one run: restarts, steps, RHS evaluations (those of the "
