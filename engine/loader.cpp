@@ -36,7 +36,8 @@ struct Loader {
   const Registry& registry;
   std::string path;  // the main file, for messages
   YAML::Node params;
-  std::map<std::string, std::string> override_where;  // "blk.param" -> "--set ..."
+  std::map<std::string, std::string> override_where;    // "blk.param" -> "--set ..."
+  std::map<std::string, std::set<std::string>> erased;  // block -> params deleted by --set
 
   std::string where(const YAML::Node& n, const std::string& file) const {
     const YAML::Mark m = n.Mark();
@@ -258,13 +259,26 @@ struct Loader {
       } catch (const YAML::Exception& e) {
         throw InputError(fmt::format("--set {}={}: bad value: {}", o.key, o.value, e.msg));
       }
+      // A null value (`~` or `null`) deletes the entry, so its default applies.
+      const bool erase = v.IsNull();
       if (head == "time" || head == "log" || head == "params") {
         if (!root[head]) root[head] = YAML::Node(YAML::NodeType::Map);
-        root[head][name] = v;
+        if (erase)
+          root[head].remove(name);
+        else
+          root[head][name] = v;
       } else {
         if (!blocks[head])
           throw InputError(fmt::format("--set {}: there is no block '{}'", o.key, head));
-        blocks[head][name] = v;
+        if (name == "type" && erase)
+          throw InputError(fmt::format("--set {}=~: a block's type cannot be deleted", o.key));
+        if (erase) {
+          blocks[head].remove(name);
+          erased[head].insert(name);  // also when an include supplies it, see below
+        } else {
+          blocks[head][name] = v;
+          erased[head].erase(name);
+        }
         override_where[o.key] = "--set " + o.key;
       }
     }
@@ -294,6 +308,7 @@ struct Loader {
         fail(b, path, fmt::format("block '{}' must be a mapping with a 'type'", name));
       std::map<std::string, std::string> param_file;
       merge_include(b, path, param_file, 0);
+      for (const auto& key : erased[name]) b.remove(key);
       if (!b["type"]) fail(kv.first, path, fmt::format("block '{}' has no 'type'", name));
       std::string type = string_of(b["type"], path, "type");
       const Registry::Entry* entry = registry.find(type);
@@ -457,7 +472,7 @@ LoadedDiagram load_diagram_string(const std::string& yaml, const Registry& regis
     throw InputError("YAML syntax error: " + e.msg,
                      fmt::format("{}:{}:{}", path, e.mark.line + 1, e.mark.column + 1));
   }
-  Loader loader{registry, path, {}, {}};
+  Loader loader{registry, path, {}, {}, {}};
   try {
     return loader.load(root, overrides);
   } catch (const YAML::Exception& e) {

@@ -241,7 +241,8 @@ int main(int argc, char** argv) {
   run->add_option("file", file, "diagram file (YAML)")->required();
   run->add_option("--set", sets,
                   "override a value: block.param=value, time.duration=20, log.rate=100, "
-                  "params.name=value; vectors as [0.2,0,0.4]; repeatable")
+                  "params.name=value; vectors as [0.2,0,0.4]; block.param=~ deletes it (the "
+                  "default applies); repeatable")
       ->take_all();
   run->add_option("--out", out_dir, "output directory (default runs/<diagram>/)");
   run->add_flag("--no-plot", no_plot, "do not draw the figure");

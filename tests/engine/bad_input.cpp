@@ -188,6 +188,35 @@ TEST_CASE("include merges a parameter file under the block's own entries", "[eng
                     Contains("cannot open included file"));
 }
 
+TEST_CASE("a null override (block.param=~) deletes the parameter, also one an include supplies",
+          "[engine][input]") {
+  std::string dir = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp");
+  std::string inc = dir + "/aidrive_delete_test.yaml";
+  std::ofstream(inc) << "rate: 10\n";
+  const std::string yaml =
+      "time: {duration: 1, step: 0.5}\nblocks:\n"
+      "  s: {type: sine, amplitude: 3, frequency: 0.25, phase: 1.5707963267948966}\n"
+      "  z: {type: zoh, include: " +
+      inc + "}\nwires: [s.out -> z.in]\nlog: {rate: 10}\n";
+  // With the include z samples at 10 Hz; with its rate deleted, a required parameter is missing.
+  CHECK_NOTHROW(load(yaml));
+  CHECK_THROWS_WITH(load(yaml, {aidrive::parse_override("z.rate=~")}), Contains("rate"));
+  // A deleted value falls back to the block's default (sine: amplitude 1).
+  auto r = aidrive::test::run_yaml(yaml, {aidrive::parse_override("s.amplitude=null")});
+  CHECK(r.log.column("s.out[0]").front() == Approx(1.0));
+  // A later --set of the same key wins; time entries can be deleted too.
+  auto d = aidrive::load_diagram_string(
+      yaml, all_blocks(),
+      {aidrive::parse_override("time.step=~"), aidrive::parse_override("s.amplitude=~"),
+       aidrive::parse_override("s.amplitude=5")});
+  CHECK(d.time.step == aidrive::SimOptions{}.step);
+  auto r5 = aidrive::test::run_yaml(
+      yaml, {aidrive::parse_override("s.amplitude=~"), aidrive::parse_override("s.amplitude=5")});
+  CHECK(r5.log.column("s.out[0]").front() == Approx(5.0));
+  CHECK_THROWS_WITH(load(yaml, {aidrive::parse_override("s.type=~")}),
+                    Contains("cannot be deleted"));
+}
+
 TEST_CASE("a log or plot signal ending in '?' is dropped when the diagram lacks it",
           "[engine][input]") {
   auto d = aidrive::load_diagram_string(
