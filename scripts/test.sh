@@ -19,9 +19,10 @@ stage "1/3 normal build and tests"
 [ -d build ] || cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" "$@"
-# ctest splits a Catch test name at ';' into names that match nothing and pass.
-if bad=$(for t in build/tests/test_*; do if [ -x "$t" ]; then "$t" --list-test-names-only; fi; done | grep ";"); then
-  echo "test.sh: test names must not contain ';' (ctest would split them and run nothing):" >&2
+# ctest splits a Catch test name at ';' into names that match nothing and pass,
+# and a name starting with '-' reaches the test program as an option.
+if bad=$(for t in build/tests/test_*; do if [ -x "$t" ]; then "$t" --list-test-names-only; fi; done | grep -E ";|^-"); then
+  echo "test.sh: test names must not contain ';' nor start with '-' (ctest would split them or pass them as options):" >&2
   echo "$bad" >&2
   exit 1
 fi

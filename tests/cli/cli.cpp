@@ -144,7 +144,7 @@ TEST_CASE("aidrive plot draws chosen signals, and names unknown ones", "[cli]") 
   CHECK_THAT(bad.out, Contains("plant.nope"));
 }
 
-TEST_CASE("--help tells every subcommand", "[cli]") {
+TEST_CASE("the top-level --help tells every subcommand", "[cli]") {
   auto r = sh("--help");
   CHECK(r.code == 0);
   CHECK_THAT(r.out, Contains("run") && Contains("check") && Contains("blocks") && Contains("plot"));
