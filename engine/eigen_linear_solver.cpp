@@ -11,8 +11,28 @@ namespace aidrive {
 namespace {
 
 struct Content {
-  explicit Content(Eigen::Index n) : lu(n) {}
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Content(Eigen::Index n, const BlockTriangular& st) : lu(n) {
+    if (st.sizes.size() < 2) return;  // no structure: the whole matrix
+    perm.assign(st.order.begin(), st.order.end());
+    Eigen::Index offset = 0;
+    for (long size : st.sizes) {
+      offsets.push_back(offset);
+      sizes.push_back(size);
+      blocks.emplace_back(size);
+      offset += size;
+    }
+    Mp = Eigen::MatrixXd::Zero(n, n);
+    bp = Eigen::VectorXd::Zero(n);
+    xp = Eigen::VectorXd::Zero(n);
+  }
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // the whole matrix
+  // The block structure: P A P^T in Mp, one LU per diagonal block.
+  std::vector<Eigen::Index> perm, offsets, sizes;
+  std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> blocks;
+  Eigen::MatrixXd Mp;
+  Eigen::VectorXd bp, xp;
+  bool blocked = false;
+  long n_blocked = 0, n_whole = 0;
   sunindextype last_flag = 0;
 };
 
@@ -30,21 +50,51 @@ int initialize(SUNLinearSolver) {
   return SUNLS_SUCCESS;
 }
 
-// A = I - gamma J, formed by CVODE: factor it.
+// A zero pivot: report it as SUNDIALS' own solver does (recoverable, CVODE
+// retries with a smaller step), naming the column one-based.
+template <class LU>
+sunindextype zero_pivot(const LU& lu) {
+  const auto& U = lu.matrixLU();
+  for (Eigen::Index k = 0; k < U.rows(); ++k)
+    if (U(k, k) == 0.0) return k + 1;
+  return 0;
+}
+
+// P A P^T is block lower triangular in the given structure (nothing above the diagonal blocks)?
+bool gather_block_triangular(Content& c, const Eigen::Map<const Eigen::MatrixXd>& A) {
+  const Eigen::Index n = A.rows();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < n; ++i) c.Mp(i, j) = A(c.perm[i], c.perm[j]);
+  for (std::size_t g = 0; g + 1 < c.sizes.size(); ++g) {
+    const Eigen::Index r0 = c.offsets[g], m = c.sizes[g], c0 = r0 + m;
+    if (!(c.Mp.block(r0, c0, m, n - c0).array() == 0.0).all()) return false;
+  }
+  return true;
+}
+
+// A = I - gamma J, formed by CVODE: factor it, block by block where it can.
 int setup(SUNLinearSolver S, SUNMatrix A) {
   Content& c = content(S);
   const auto n = SM_ROWS_D(A);
-  c.lu.compute(Eigen::Map<const Eigen::MatrixXd>(SM_DATA_D(A), n, n));
-  // A zero pivot: report it as SUNDIALS' own solver does (recoverable, CVODE
-  // retries with a smaller step), naming the column one-based.
-  const auto& U = c.lu.matrixLU();
+  const Eigen::Map<const Eigen::MatrixXd> a(SM_DATA_D(A), n, n);
   c.last_flag = 0;
-  for (sunindextype k = 0; k < n; ++k)
-    if (U(k, k) == 0.0) {
-      c.last_flag = k + 1;
-      return SUNLS_LUFACT_FAIL;
+  c.blocked = !c.blocks.empty() && gather_block_triangular(c, a);
+  if (c.blocked) {
+    ++c.n_blocked;
+    for (std::size_t g = 0; g < c.blocks.size(); ++g) {
+      const Eigen::Index o = c.offsets[g], m = c.sizes[g];
+      c.blocks[g].compute(c.Mp.block(o, o, m, m));
+      if (sunindextype k = zero_pivot(c.blocks[g])) {
+        c.last_flag = o + k;
+        return SUNLS_LUFACT_FAIL;
+      }
     }
-  return SUNLS_SUCCESS;
+    return SUNLS_SUCCESS;
+  }
+  ++c.n_whole;
+  c.lu.compute(a);
+  c.last_flag = zero_pivot(c.lu);
+  return c.last_flag ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
 }
 
 int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
@@ -52,8 +102,19 @@ int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   const auto n = N_VGetLength(b);
   Eigen::Map<Eigen::VectorXd> xm(N_VGetArrayPointer(x), n);
   const Eigen::Map<const Eigen::VectorXd> bm(N_VGetArrayPointer(b), n);
-  xm = c.lu.solve(bm);  // x may be b: Eigen permutes and substitutes in place
   c.last_flag = 0;
+  if (!c.blocked) {
+    xm = c.lu.solve(bm);  // x may be b: Eigen permutes and substitutes in place
+    return SUNLS_SUCCESS;
+  }
+  for (Eigen::Index i = 0; i < n; ++i) c.bp[i] = bm[c.perm[i]];
+  for (std::size_t g = 0; g < c.blocks.size(); ++g) {  // block forward substitution
+    const Eigen::Index o = c.offsets[g], m = c.sizes[g];
+    auto r = c.bp.segment(o, m);
+    if (o > 0) r.noalias() -= c.Mp.block(o, 0, m, o) * c.xp.head(o);
+    c.xp.segment(o, m) = c.blocks[g].solve(r);
+  }
+  for (Eigen::Index i = 0; i < n; ++i) xm[c.perm[i]] = c.xp[i];
   return SUNLS_SUCCESS;
 }
 
@@ -101,7 +162,15 @@ void use_fast_dense_ops(SUNMatrix A) {
   A->ops->clone = clone_dense;
 }
 
-SUNLinearSolver eigen_dense_linear_solver(SUNContext sun, long n) {
+long blocked_factorisations(SUNLinearSolver S) {
+  return content(S).n_blocked;
+}
+long whole_factorisations(SUNLinearSolver S) {
+  return content(S).n_whole;
+}
+
+SUNLinearSolver eigen_dense_linear_solver(SUNContext sun, long n,
+                                          const BlockTriangular& structure) {
   SUNLinearSolver S = SUNLinSolNewEmpty(sun);
   if (!S) return nullptr;
   S->ops->gettype = get_type;
@@ -111,7 +180,7 @@ SUNLinearSolver eigen_dense_linear_solver(SUNContext sun, long n) {
   S->ops->solve = solve;
   S->ops->lastflag = last_flag;
   S->ops->free = free_solver;
-  S->content = new Content(static_cast<Eigen::Index>(n));
+  S->content = new Content(static_cast<Eigen::Index>(n), structure);
   return S;
 }
 

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <thread>
 
 #include "engine/eigen_linear_solver.hpp"
@@ -193,6 +194,67 @@ struct Simulator::Impl {
     }
   }
 
+  // The block structure of the Jacobian: slot a's states reach slot b's
+  // derivatives within an interval if a wire path through continuous blocks
+  // leads from a to b (discrete outputs are held, so they cut it). Groups are
+  // the strongly connected components of that graph, sources first, so the
+  // Jacobian is block lower triangular in their order (Tarjan's algorithm).
+  BlockTriangular jacobian_structure() const {
+    const int n = static_cast<int>(d.slots.size());
+    std::vector<std::vector<int>> consumers(n), reach(n);
+    for (int s = 0; s < n; ++s)
+      for (const auto& src : d.slots[s].sources) consumers[src.first].push_back(s);
+    for (int s = 0; s < n; ++s) {
+      if (d.slots[s].xc_size == 0) continue;
+      std::vector<int> stack = consumers[s], seen(n, 0);
+      while (!stack.empty()) {
+        const int c = stack.back();
+        stack.pop_back();
+        if (seen[c] || run[c].schedule >= 0) continue;
+        seen[c] = 1;
+        if (d.slots[c].xc_size > 0) reach[s].push_back(c);
+        stack.insert(stack.end(), consumers[c].begin(), consumers[c].end());
+      }
+    }
+    std::vector<int> index(n, -1), low(n, 0), on_stack(n, 0), stack;
+    std::vector<std::vector<int>> groups;  // sinks first, as Tarjan finds them
+    int counter = 0;
+    std::function<void(int)> visit = [&](int v) {
+      index[v] = low[v] = counter++;
+      stack.push_back(v);
+      on_stack[v] = 1;
+      for (int w : reach[v]) {
+        if (index[w] < 0) {
+          visit(w);
+          low[v] = std::min(low[v], low[w]);
+        } else if (on_stack[w]) {
+          low[v] = std::min(low[v], index[w]);
+        }
+      }
+      if (low[v] == index[v]) {
+        groups.emplace_back();
+        int w = -1;
+        do {
+          w = stack.back();
+          stack.pop_back();
+          on_stack[w] = 0;
+          groups.back().push_back(w);
+        } while (w != v);
+      }
+    };
+    for (int s = 0; s < n; ++s)
+      if (d.slots[s].xc_size > 0 && index[s] < 0) visit(s);
+    BlockTriangular st;
+    for (auto g = groups.rbegin(); g != groups.rend(); ++g) {
+      long size = 0;
+      for (int slot : *g)
+        for (int i = 0; i < d.slots[slot].xc_size; ++i, ++size)
+          st.order.push_back(d.slots[slot].xc_offset + i);
+      st.sizes.push_back(size);
+    }
+    return st;
+  }
+
   Context context(int s, double t, const double* x) const {
     const auto& slot = d.slots[s];
     return Context{t, std::span<const Vector* const>(run[s].u.data(), run[s].u.size()),
@@ -360,7 +422,7 @@ struct Simulator::Impl {
     jac = SUNDenseMatrix(d.xc_total, d.xc_total, sun);
     use_fast_dense_ops(jac);
     jac_copy = Eigen::MatrixXd::Zero(d.xc_total, d.xc_total);
-    ls = eigen_dense_linear_solver(sun, d.xc_total);
+    ls = eigen_dense_linear_solver(sun, d.xc_total, jacobian_structure());
     if (!ls) throw RuntimeError("could not create the linear solver");
     check_cvode(CVodeSetLinearSolver(cvode, ls, jac), 0.0);
     check_cvode(CVodeSetJacFn(cvode, &Impl::cvode_jacobian), 0.0);
@@ -444,6 +506,7 @@ struct Simulator::Impl {
     CVodeGetNumErrTestFails(cvode, &etf);
     CVodeGetNumNonlinSolvConvFails(cvode, &ncf);
     stats.solver_steps += steps;
+    stats.blocked_setups = blocked_factorisations(ls);  // the solver's own count, never reset
     stats.linear_setups += setups;
     stats.error_test_fails += etf;
     stats.convergence_fails += ncf;

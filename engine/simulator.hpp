@@ -51,6 +51,9 @@ struct RunStats {
   /// Under ros2: its steps, Jacobians and LU factorisations of I - gamma h J.
   long solver_steps = 0, jacobians = 0, linear_setups = 0;
   long error_test_fails = 0, convergence_fails = 0;
+  /// CVODE: how many of linear_setups were factored block by block, the
+  /// diagram's states split into groups that do not feed back (see docs/engine.md).
+  long blocked_setups = 0;
   long overruns = 0;                 ///< wall clock: hits processed late
   double max_lateness = 0.0;         ///< wall clock: s
   std::vector<std::string> reports;  ///< block reports

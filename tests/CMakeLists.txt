@@ -21,7 +21,8 @@ function(aidrive_test_area area)
   endif()
 endfunction()
 
-aidrive_test_area(engine)
+aidrive_test_area(engine SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+                  SUNDIALS::sunmatrixdense_shared)  # the linear solver is tested through SUNDIALS
 aidrive_test_area(blocks)
 aidrive_test_area(ai)
 aidrive_test_area(plant)

@@ -63,6 +63,12 @@ TEST_CASE("the thesis experiments allocate nothing on the heap after start-up",
       CHECK(stats.completed);
       CHECK(sink.rows() > 1000);
       CHECK(sink.allocations() == 0);
+      if (std::string(loop) == "continuous") {
+        // The layers' states feed the plant's derivatives but not back (the sensors are
+        // sampled): CVODE's matrix is factored as two blocks.
+        CHECK(stats.linear_setups > 100);
+        CHECK(stats.blocked_setups == stats.linear_setups);
+      }
     }
   }
 }
