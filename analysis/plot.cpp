@@ -50,6 +50,8 @@ struct Drawn {
   std::vector<Series> lines;
   double ymin = std::numeric_limits<double>::quiet_NaN();
   double ymax = std::numeric_limits<double>::quiet_NaN();
+  int x_column = 1;     // gnuplot column on the x axis: 1 = t
+  std::string x_label;  // empty: "t [s]" under the last panel only
 };
 
 // Columns of `cols` that a signal names: "b.port" every element, "b.port[i]" one.
@@ -76,12 +78,15 @@ void draw(const std::vector<Drawn>& panels, const std::string& png_path, const s
     script += fmt::format("set yrange [{}:{}]\n",
                           std::isnan(panels[k].ymin) ? "*" : fmt::format("{}", panels[k].ymin),
                           std::isnan(panels[k].ymax) ? "*" : fmt::format("{}", panels[k].ymax));
-    script += k + 1 == panels.size() ? "set xlabel \"t [s]\"\n" : "unset xlabel\n";
+    if (!panels[k].x_label.empty())
+      script += fmt::format("set xlabel \"{}\"\n", escape(panels[k].x_label));
+    else
+      script += k + 1 == panels.size() ? "set xlabel \"t [s]\"\n" : "unset xlabel\n";
     script += "plot ";
     for (std::size_t i = 0; i < lines.size(); ++i)
-      script +=
-          fmt::format("{}\"{}\" every ::1 using 1:{} with lines lw 1.5 title \"{}\"", i ? ", " : "",
-                      escape(lines[i].log_path), lines[i].column, escape(lines[i].label));
+      script += fmt::format("{}\"{}\" every ::1 using {}:{} with lines lw 1.5 title \"{}\"",
+                            i ? ", " : "", escape(lines[i].log_path), panels[k].x_column,
+                            lines[i].column, escape(lines[i].label));
     script += "\n";
   }
   script += "unset multiplot\n";
@@ -119,7 +124,18 @@ void plot_log(const std::string& log_path, const std::vector<PlotPanel>& panels,
         throw InputError(fmt::format("signal '{}' is not in log '{}'", sig, log_path));
       for (int c : found) lines.push_back({log_path, c, cols[c - 1]});
     }
-    drawn.push_back({default_title(panel), std::move(lines)});
+    Drawn d;
+    d.title = default_title(panel);
+    d.lines = std::move(lines);
+    if (!panel.x.empty()) {  // x-y panel
+      auto x = columns_of(cols, panel.x);
+      if (x.size() != 1)
+        throw InputError(
+            fmt::format("plot x '{}' is not one column of log '{}'", panel.x, log_path));
+      d.x_column = x[0];
+      d.x_label = panel.x;
+    }
+    drawn.push_back(std::move(d));
   }
   draw(drawn, png_path, title);
 }
@@ -147,7 +163,12 @@ void plot_compare(const std::vector<std::pair<std::string, std::string>>& runs,
                single ? runs[r].first : fmt::format("{}: {}", runs[r].first, headers[r][c - 1])});
         }
       }
-    drawn.push_back({default_title(panel), std::move(lines), panel.ymin, panel.ymax});
+    Drawn d;
+    d.title = default_title(panel);
+    d.lines = std::move(lines);
+    d.ymin = panel.ymin;
+    d.ymax = panel.ymax;
+    drawn.push_back(std::move(d));
   }
   draw(drawn, png_path, title);
 }

@@ -92,3 +92,5 @@ plot:   # the panels of the thesis' fig. 7.5-7.8
   - {title: "motor commands (PWM)", signals: [bottom.action]}
   - {title: "free energy, top layer", signals: [top.free_energy]}
   - {title: "free energy, bottom layer", signals: [bottom.free_energy]}
+  - {title: "path on the ground (m): y against x (simulated plant only)", x: "plant.truth[5]?",
+     signals: ["plant.truth[6]?"]}

@@ -400,11 +400,26 @@ struct Loader {
       if (!plot.IsSequence()) fail(plot, path, "'plot' must be a list of panels");
       for (const auto& panel : plot) {
         PlotPanel pp;
-        YAML::Node sigs = panel;
+        // Constructed, not assigned: assigning a yaml-cpp node overwrites the node it refers to.
+        const YAML::Node sigs = panel.IsMap() ? YAML::Node(panel["signals"]) : YAML::Node(panel);
         if (panel.IsMap()) {
           if (panel["title"]) pp.title = string_of(panel["title"], path, "plot title");
-          sigs = panel["signals"];
           if (!sigs) fail(panel, path, "a plot panel needs 'signals'");
+          if (YAML::Node x = panel["x"]) {  // an x-y panel, e.g. the robot's path
+            pp.x = string_of(x, path, "plot x");
+            if (pp.x.find('[') == std::string::npos)
+              fail(x, path, fmt::format("plot x '{}' must be one element, block.port[i]", pp.x));
+            if (optional_missing(*out.diagram, pp.x)) continue;  // the panel goes with it
+            check_signal(*out.diagram, pp.x, where(x, path));
+          }
+          const YAML::Node keys = panel;
+          for (auto kv = keys.begin(); kv != keys.end(); ++kv) {
+            const std::string key = kv->first.as<std::string>();
+            if (key != "title" && key != "signals" && key != "x")
+              fail(
+                  kv->first, path,
+                  fmt::format("unknown key '{}' in a plot panel; expected title, signals, x", key));
+          }
         }
         if (sigs.IsScalar())
           pp.signals.push_back(sigs.Scalar());

@@ -23,6 +23,7 @@ Override parse_override(const std::string& text);  ///< throws InputError
 struct PlotPanel {
   std::string title;
   std::vector<std::string> signals;
+  std::string x;  ///< one element ("b.port[i]") drawn along the x axis; empty = time
 };
 
 struct LoadedDiagram {

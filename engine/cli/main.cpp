@@ -187,13 +187,13 @@ int cmd_blocks(const std::string& only) {
   return 0;
 }
 
-int cmd_plot(const std::string& log, const std::string& signals, std::string out,
-             const std::string& title) {
+int cmd_plot(const std::string& log, const std::string& signals, const std::string& x,
+             std::string out, const std::string& title) {
   std::vector<PlotPanel> panels;
   std::stringstream ss(signals);
   std::string s;
   while (std::getline(ss, s, ','))
-    if (!s.empty()) panels.push_back({"", {s}});
+    if (!s.empty()) panels.push_back({"", {s}, x});
   if (out.empty()) out = (fs::path(log).parent_path() / "figure.png").string();
   plot_log(log, panels, out, title);
   std::cout << "figure: " << out << "\n";
@@ -231,7 +231,7 @@ int main(int argc, char** argv) {
       "the robot.\nExit codes: 0 ok, 1 runtime error, 2 bad input, 130 interrupted."};
   app.require_subcommand(1);
 
-  std::string file, out_dir, only, log, signals, title;
+  std::string file, out_dir, only, log, signals, title, plot_x;
   std::vector<std::string> sets;
   bool no_plot = false, wall = false, quiet = false;
 
@@ -270,6 +270,9 @@ int main(int argc, char** argv) {
       ->required();
   plot->add_option("--out", out_dir, "PNG file (default: figure.png beside the log)");
   plot->add_option("--title", title, "figure title");
+  plot->add_option("--x", plot_x,
+                   "draw against this element (block.port[i]) instead of t, e.g. the "
+                   "robot's path: --x plant.truth[5] --signals plant.truth[6]");
 
   int jobs = 0;
   std::string only_run;
@@ -299,7 +302,7 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(file, sets, out_dir, no_plot, wall, quiet);
     if (*check) return cmd_check(file, sets);
     if (*blocks) return cmd_blocks(only);
-    if (*plot) return cmd_plot(log, signals, out_dir, title);
+    if (*plot) return cmd_plot(log, signals, plot_x, out_dir, title);
     if (*study) return cmd_study(file, sets, jobs, only_run, no_figures);
   } catch (const InputError& e) {
     std::cerr << "aidrive: error: " << e.what() << "\n";

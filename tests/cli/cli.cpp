@@ -142,6 +142,15 @@ TEST_CASE("aidrive plot draws chosen signals, and names unknown ones", "[cli]") 
   auto bad = sh("plot " + dir + "/log.csv --signals plant.nope");
   CHECK(bad.code == 2);
   CHECK_THAT(bad.out, Contains("plant.nope"));
+  // Against another signal instead of t (an x-y panel, e.g. a robot's path).
+  auto xy = sh("plot " + dir + "/log.csv --x plant.out[0] --signals plant.out[1] --out " + dir +
+               "/xy.png");
+  INFO(xy.out);
+  CHECK(xy.code == 0);
+  CHECK(fs::file_size(dir + "/xy.png") > 10000);
+  auto bad_x = sh("plot " + dir + "/log.csv --x plant.out --signals plant.out[1]");
+  CHECK(bad_x.code == 2);
+  CHECK_THAT(bad_x.out, Contains("not one column"));
 }
 
 TEST_CASE("the top-level --help tells every subcommand", "[cli]") {

@@ -217,6 +217,24 @@ TEST_CASE("a null override (block.param=~) deletes the parameter, also one an in
                     Contains("cannot be deleted"));
 }
 
+TEST_CASE("a plot panel with x draws against that element; bad x and unknown keys are named",
+          "[engine][input]") {
+  const std::string base = std::string(good);
+  auto d = aidrive::load_diagram_string(
+      base +
+          "plot: [{title: path, x: \"g.out[0]\", signals: [c.out]}, {x: \"plant.truth[5]?\", "
+          "signals: [\"plant.truth[6]?\"]}]\n",
+      all_blocks());
+  REQUIRE(d.plot.size() == 1);  // the optional panel goes with its missing x
+  CHECK(d.plot[0].x == "g.out[0]");
+  CHECK_THROWS_WITH(load(base + "plot: [{x: g.out, signals: [c.out]}]\n"),
+                    Contains("d.yaml:") && Contains("must be one element"));
+  CHECK_THROWS_WITH(load(base + "plot: [{x: \"q.out[0]\", signals: [c.out]}]\n"), Contains("q"));
+  CHECK_THROWS_WITH(load(base + "plot: [{signal: [c.out]}]\n"), Contains("needs 'signals'"));
+  CHECK_THROWS_WITH(load(base + "plot: [{signals: [c.out], ymax: 3}]\n"),
+                    Contains("unknown key 'ymax'"));
+}
+
 TEST_CASE("a log or plot signal ending in '?' is dropped when the diagram lacks it",
           "[engine][input]") {
   auto d = aidrive::load_diagram_string(
