@@ -217,7 +217,7 @@ TEST_CASE("a null override (block.param=~) deletes the parameter, also one an in
                     Contains("cannot be deleted"));
 }
 
-TEST_CASE("a plot panel with x draws against that element; bad x and unknown keys are named",
+TEST_CASE("a plot panel with x draws against that element, and bad x or unknown keys are named",
           "[engine][input]") {
   const std::string base = std::string(good);
   auto d = aidrive::load_diagram_string(
