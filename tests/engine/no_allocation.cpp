@@ -1,34 +1,14 @@
 // After the diagram is built and the run has started, simulation steps make no
 // heap allocation: the engine's hit loop, the solvers, the log path.
 #include <catch2/catch.hpp>
-#include <optional>
 
 #include "tests/support/alloc_counter.hpp"
 #include "tests/support/sim_helpers.hpp"
 
 namespace {
-// Starts counting at the second logged row (CVODE sets up its linear solver on
-// its first step, a one-time start-up cost) and reports the count at the last.
-class CountingSink : public aidrive::LogSink {
- public:
-  void header(const std::vector<std::string>&) override {}
-  void row(double, const std::vector<double>&) override {
-    if (rows_ == 1) counter_.emplace();
-    if (counter_) last_ = counter_->count();
-    ++rows_;
-  }
-  void flush() override {}
-  long allocations() const { return last_; }
-  long rows() const { return rows_; }
-
- private:
-  std::optional<aidrive::test::AllocationCounter> counter_;
-  long last_ = 0, rows_ = 0;
-};
-
 long allocations_in_run(const std::string& yaml) {
   auto d = aidrive::load_diagram_string(yaml, aidrive::test::all_blocks());
-  CountingSink sink;
+  aidrive::test::AllocationCountingSink sink;
   aidrive::Simulator sim(*d.diagram, d.time);
   sim.set_log(&sink, d.log);
   sim.run();

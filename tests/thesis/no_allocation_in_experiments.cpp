@@ -3,34 +3,12 @@
 // on the ground (pivot, with sensor noise), with the 500 Hz loop under CVODE and
 // ros2 and with continuous beliefs, each for its full 6 s.
 #include <catch2/catch.hpp>
-#include <optional>
 
 #include "engine/loader.hpp"
 #include "tests/support/alloc_counter.hpp"
 #include "tests/support/sim_helpers.hpp"
 
 using namespace aidrive;
-
-namespace {
-// Counts from the second logged row (CVODE sets up its linear solver on its
-// first step, a one-time start-up cost) to the last.
-class CountingSink : public LogSink {
- public:
-  void header(const std::vector<std::string>&) override {}
-  void row(double, const std::vector<double>&) override {
-    if (rows_ == 1) counter_.emplace();
-    if (counter_) last_ = counter_->count();
-    ++rows_;
-  }
-  void flush() override {}
-  long allocations() const { return last_; }
-  long rows() const { return rows_; }
-
- private:
-  std::optional<test::AllocationCounter> counter_;
-  long last_ = 0, rows_ = 0;
-};
-}  // namespace
 
 TEST_CASE("the thesis experiments allocate nothing on the heap after start-up",
           "[thesis][allocation]") {
@@ -56,7 +34,7 @@ TEST_CASE("the thesis experiments allocate nothing on the heap after start-up",
         sets.push_back(parse_override("time.step=0.0005"));
       }
       LoadedDiagram d = load_diagram_file(test::source_path(c.file), test::all_blocks(), sets);
-      CountingSink sink;
+      test::AllocationCountingSink sink;
       Simulator sim(*d.diagram, d.time);
       sim.set_log(&sink, d.log);
       const RunStats stats = sim.run();
