@@ -16,7 +16,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -26,27 +25,19 @@
 #include "engine/loader.hpp"
 #include "engine/simulator.hpp"
 #include "plant/register.hpp"
+#include "tests/bench/bench_clock.hpp"
 
 namespace {
 
 using namespace aidrive;
+using bench::cpu_seconds;
+using bench::median;
 
 struct Experiment {
   std::string name, diagram;           // diagram file under diagrams/
   std::vector<std::string> layers;     // the layer blocks whose loop is switched
   std::vector<std::string> overrides;  // as in thesis_experiments.yaml
 };
-
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 

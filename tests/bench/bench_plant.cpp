@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,10 +17,13 @@
 #include "engine/loader.hpp"
 #include "engine/simulator.hpp"
 #include "plant/register.hpp"
+#include "tests/bench/bench_clock.hpp"
 
 namespace {
 
 using namespace aidrive;
+using bench::cpu_seconds;
+using bench::median;
 
 struct Case {
   std::string name, mode, command, extra;
@@ -39,17 +41,6 @@ wires:
   - cmd.out -> plant.command
 )",
                      duration, c.solver, c.command, jackal_yaml, c.mode, c.extra);
-}
-
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace
