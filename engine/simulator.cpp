@@ -63,7 +63,8 @@ struct Simulator::Impl {
     std::vector<Vector> held;      // last outputs seen by the ODE (feeds_ode only)
   };
   std::vector<Run> run;
-  std::vector<int> continuous_order;  // order restricted to continuous slots
+  std::vector<int> continuous_order;        // order restricted to continuous slots
+  std::vector<std::vector<int>> consumers;  // slots that read an output of each slot
   std::unique_ptr<TimeBase> timebase;
   int log_schedule = -1;
   double min_period = 0.0;
@@ -174,22 +175,30 @@ struct Simulator::Impl {
 
   // A discrete output matters to the solver if it reaches, through continuous
   // blocks, a block with continuous state.
+  // The slots with continuous state that slot s's outputs reach along wires
+  // through continuous blocks (a discrete block holds its output: it ends a path).
+  std::vector<int> continuous_states_reached(int s) const {
+    const int n = static_cast<int>(d.slots.size());
+    std::vector<int> reached, stack = consumers[s], seen(n, 0);
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      if (seen[c] || run[c].schedule >= 0) continue;
+      seen[c] = 1;
+      if (d.slots[c].xc_size > 0) reached.push_back(c);
+      stack.insert(stack.end(), consumers[c].begin(), consumers[c].end());
+    }
+    return reached;
+  }
+
   void mark_ode_inputs() {
     const int n = static_cast<int>(d.slots.size());
-    std::vector<std::vector<int>> consumers(n);
+    consumers.assign(n, {});
     for (int s = 0; s < n; ++s)
       for (const auto& src : d.slots[s].sources) consumers[src.first].push_back(s);
     for (int s = 0; s < n; ++s) {
       if (run[s].schedule < 0) continue;
-      std::vector<int> stack = consumers[s], seen(n, 0);
-      while (!stack.empty() && !run[s].feeds_ode) {
-        int c = stack.back();
-        stack.pop_back();
-        if (seen[c] || run[c].schedule >= 0) continue;
-        seen[c] = 1;
-        if (d.slots[c].xc_size > 0) run[s].feeds_ode = true;
-        stack.insert(stack.end(), consumers[c].begin(), consumers[c].end());
-      }
+      run[s].feeds_ode = !continuous_states_reached(s).empty();
       if (run[s].feeds_ode) run[s].held = run[s].y;
     }
   }
@@ -201,21 +210,9 @@ struct Simulator::Impl {
   // Jacobian is block lower triangular in their order (Tarjan's algorithm).
   BlockTriangular jacobian_structure() const {
     const int n = static_cast<int>(d.slots.size());
-    std::vector<std::vector<int>> consumers(n), reach(n);
+    std::vector<std::vector<int>> reach(n);
     for (int s = 0; s < n; ++s)
-      for (const auto& src : d.slots[s].sources) consumers[src.first].push_back(s);
-    for (int s = 0; s < n; ++s) {
-      if (d.slots[s].xc_size == 0) continue;
-      std::vector<int> stack = consumers[s], seen(n, 0);
-      while (!stack.empty()) {
-        const int c = stack.back();
-        stack.pop_back();
-        if (seen[c] || run[c].schedule >= 0) continue;
-        seen[c] = 1;
-        if (d.slots[c].xc_size > 0) reach[s].push_back(c);
-        stack.insert(stack.end(), consumers[c].begin(), consumers[c].end());
-      }
-    }
+      if (d.slots[s].xc_size > 0) reach[s] = continuous_states_reached(s);
     std::vector<int> index(n, -1), low(n, 0), on_stack(n, 0), stack;
     std::vector<std::vector<int>> groups;  // sinks first, as Tarjan finds them
     int counter = 0;
