@@ -147,6 +147,17 @@ TEST_CASE("an algebraic loop is rejected with its path", "[engine][input]") {
                                      Contains("b.out -> s.in2 -> s.out -> a.in -> a.out -> b.in")));
 }
 
+TEST_CASE("a block whose output has its input's size rejects wires that disagree",
+          "[engine][input]") {
+  // Found by the fuzzer: the hold's output took size 2 from its consumer while its input
+  // had 1, and the run compared vectors of different sizes.
+  CHECK_THROWS_WITH(load("blocks:\n  u: {type: constant, value: 1}\n  z: {type: zoh, rate: 10}\n"
+                         "  s: {type: state_space, A: [[-1]], B: [[1, 0]], C: [[1]]}\n"
+                         "wires: [u.out -> z.in, z.out -> s.in]\n"),
+                    Contains("block 'z' (zoh)") && Contains("output 'out'") && Contains("size 2") &&
+                        Contains("size 1"));
+}
+
 TEST_CASE("a loop through a block without feedthrough is not algebraic", "[engine][input]") {
   CHECK_NOTHROW(
       load("blocks:\n  a: {type: gain, k: -2}\n  x: {type: integrator, initial: [1, 2]}\n"
