@@ -13,6 +13,9 @@ option(AIDRIVE_WITH_ROS "Build the ROS 1 I/O block (plant/ros) when ROS is found
 option(AIDRIVE_WITH_ROS2 "Build the ROS 2 I/O block over Cyclone DDS (plant/ros2) when Cyclone is found" ON)
 option(AIDRIVE_TESTS "Build the tests" ON)
 option(AIDRIVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Precompiled headers: Eigen (and Catch2 in the tests) are most of the compile time of a
+# translation unit here, and CI builds the tree twice (normal and ASan) from scratch.
+option(AIDRIVE_PCH "Precompile the heavy third-party headers (Eigen, Catch2) per target" ON)
 option(AIDRIVE_FUZZ "Build the libFuzzer target tests/fuzz (clang++ only; its own build dir)" OFF)
 # CI sets this (scripts/setup.sh, scripts/test.sh): what a developer's build may skip
 # with a warning (ROS 1 missing, heap-allocation counting unavailable) is an error here,
@@ -57,6 +60,14 @@ if(AIDRIVE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # warnings inside libstdc++ (<regex>, via Catch2); the sanitizers check this at run time.
   list(APPEND AIDRIVE_WARNINGS -Wno-maybe-uninitialized)
 endif()
+
+# aidrive_precompile(target [header...]): Eigen/Dense and the given headers are precompiled
+# for the target's own sources (never for consumers: PRIVATE).
+function(aidrive_precompile target)
+  if(AIDRIVE_PCH)
+    target_precompile_headers(${target} PRIVATE <Eigen/Dense> <string> <vector> ${ARGN})
+  endif()
+endfunction()
 
 add_subdirectory(engine)
 add_subdirectory(analysis)

@@ -2,4 +2,5 @@
 # Depends on the engine only; knows no block type.
 add_library(aidrive_analysis metrics.cpp plot.cpp run_record.cpp study.cpp)
 target_compile_options(aidrive_analysis PRIVATE ${AIDRIVE_WARNINGS})
+aidrive_precompile(aidrive_analysis)
 target_link_libraries(aidrive_analysis PUBLIC aidrive_engine aidrive_version PRIVATE yaml-cpp Threads::Threads)

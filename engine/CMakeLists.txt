@@ -21,6 +21,7 @@ target_include_directories(aidrive_engine PUBLIC
 set_source_files_properties(loader.cpp PROPERTIES
   COMPILE_DEFINITIONS "AIDRIVE_DIAGRAMS_DIR=\"${PROJECT_SOURCE_DIR}/diagrams\"")
 target_compile_options(aidrive_engine PRIVATE ${AIDRIVE_WARNINGS})
+aidrive_precompile(aidrive_engine)
 target_link_libraries(aidrive_engine
   PUBLIC Eigen3::Eigen fmt::fmt
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared

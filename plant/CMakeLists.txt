@@ -2,6 +2,7 @@
 file(GLOB AIDRIVE_PLANT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(aidrive_plant ${AIDRIVE_PLANT_SOURCES})
 target_compile_options(aidrive_plant PRIVATE ${AIDRIVE_WARNINGS})
+aidrive_precompile(aidrive_plant)
 target_link_libraries(aidrive_plant PUBLIC aidrive_engine aidrive_generic)
 
 if(AIDRIVE_WITH_ROS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ros/CMakeLists.txt)
