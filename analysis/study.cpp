@@ -386,6 +386,9 @@ void write_manifest(const Study& s, const StudyOptions& opt, const std::vector<R
   e << YAML::Block << YAML::BeginMap;
   e << YAML::Key << "study" << YAML::Value << s.name;
   e << YAML::Key << "file" << YAML::Value << s.path;
+  // Where the table and the report went (they need not be beside the logs).
+  e << YAML::Key << "table" << YAML::Value << s.csv;
+  e << YAML::Key << "report" << YAML::Value << s.report;
   e << YAML::Key << "aidrive" << YAML::Value << YAML::Load(build_yaml());
   e << YAML::Key << "host" << YAML::Value << host_name();
   e << YAML::Key << "started" << YAML::Value << started;

@@ -12,6 +12,8 @@ packages=(
   libstd-msgs-dev  # ros_publish: std_msgs/Float64MultiArray
   cyclonedds-dev cyclonedds-tools  # jackal_ros2: ROS 2 over plain DDS (C API, idlc)
   tshark  # the ROS 2 wire tests decode the RTPS traffic with Wireshark's dissector
+  python3-dev pybind11-dev python3-pybind11 python3-numpy  # the Python package (python/)
+  python3-pandas python3-pytest python3-matplotlib         # its DataFrames, tests, example
 )
 missing=()
 for p in "${packages[@]}"; do

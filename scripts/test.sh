@@ -3,7 +3,8 @@
 #   1. build/       ctest of the normal build (tests that need a ROS master start
 #                   their own roscore on a free loopback port and stop it by its pid);
 #   2. build-asan/  the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
-#                   (without ROS), any report fails the test that triggered it;
+#                   (without ROS and the Python package), any report fails the test
+#                   that triggered it;
 #   3. build-fuzz/  the diagram-loader fuzzer (clang, libFuzzer) for 30 s on the
 #                   committed corpus (docs/hardening.md).
 # Arguments go to the first ctest only (e.g. -R 'engine:'). Environment:
@@ -37,11 +38,14 @@ if [ "${AIDRIVE_SANITIZERS:-1}" != 0 ]; then
   # stay on, and it compiles in about 60 % of the time of -O2 -g.
   [ -f build-asan/CMakeCache.txt ] ||
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-      -DAIDRIVE_SANITIZE=ON -DAIDRIVE_WITH_ROS=OFF -DAIDRIVE_WITH_ROS2=OFF
-  # Also in a build-asan configured before the ROS 2 block existed (the option is ON by
-  # default): the DDS tests run in build/ only.
+      -DAIDRIVE_SANITIZE=ON -DAIDRIVE_WITH_ROS=OFF -DAIDRIVE_WITH_ROS2=OFF -DAIDRIVE_WITH_PYTHON=OFF
+  # Also in a build-asan configured before the ROS 2 block or the Python package existed
+  # (the options are ON by default): the DDS and Python tests run in build/ only (an
+  # ASan-instrumented extension would need the sanitizer runtime preloaded into python3).
   grep -q '^AIDRIVE_WITH_ROS2:BOOL=OFF' build-asan/CMakeCache.txt ||
     cmake -S . -B build-asan -DAIDRIVE_WITH_ROS2=OFF >/dev/null
+  grep -q '^AIDRIVE_WITH_PYTHON:BOOL=OFF' build-asan/CMakeCache.txt ||
+    cmake -S . -B build-asan -DAIDRIVE_WITH_PYTHON=OFF >/dev/null
   # The CLI and the test executables only (the benchmarks are not run here).
   mapfile -t targets < <(cmake --build build-asan --target help | sed -n 's/^\.\.\. \(aidrive\|test_[a-z_]*\)$/\1/p')
   cmake --build build-asan -j"$jobs" --target "${targets[@]}"
@@ -58,7 +62,9 @@ if ((fuzz_seconds > 0)); then
   [ -f build-fuzz/CMakeCache.txt ] ||
     cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
       -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DAIDRIVE_FUZZ=ON -DAIDRIVE_TESTS=OFF -DAIDRIVE_WITH_ROS=OFF \
-      -DAIDRIVE_WITH_ROS2=OFF
+      -DAIDRIVE_WITH_ROS2=OFF -DAIDRIVE_WITH_PYTHON=OFF
+  grep -q '^AIDRIVE_WITH_PYTHON:BOOL=OFF' build-fuzz/CMakeCache.txt ||
+    cmake -S . -B build-fuzz -DAIDRIVE_WITH_PYTHON=OFF >/dev/null
   cmake --build build-fuzz -j"$jobs" --target fuzz_diagram
   # New inputs go to a scratch directory; the committed corpus is only read.
   # A crash, leak, timeout or out-of-memory leaves its reproducer in build-fuzz/.

@@ -66,6 +66,27 @@ set_tests_properties("mutation: every fault of tests/mutation/mutations.txt fail
 
 add_subdirectory(bench)
 
+# The Python package (python/, docs/python.md), by pytest: one ctest per file, run from the
+# source tree against the package in the build tree.
+if(TARGET aidrive_python)
+  set(python_tests
+    "test_run.py|a run's arrays match the CLI's log, overrides apply, errors are InputError and RuntimeError, the GIL is released"
+    "test_load.py|load and load_study read back a run folder and a study table with units and records"
+    "test_interrupt.py|Ctrl-C stops a run with KeyboardInterrupt and a complete log"
+    "test_example.py|examples/python/sweep.py runs a sweep and draws its figure")
+  foreach(entry IN LISTS python_tests)
+    string(REPLACE "|" ";" entry "${entry}")
+    list(GET entry 0 file)
+    list(GET entry 1 name)
+    add_test(NAME "python: ${name}"
+             COMMAND ${AIDRIVE_PYTHON} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/${file}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties("python: ${name}" PROPERTIES TIMEOUT 120 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AIDRIVE_CLI=$<TARGET_FILE:aidrive>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
+
 # Plugin fixtures (tests/engine/plugins.cpp): shared libraries that use nothing of the engine,
 # so that test_engine (which does not export its symbols as the CLI does) can load them.
 foreach(fixture wrong_version no_entry_point register_count)
@@ -92,4 +113,9 @@ if(NOT AIDRIVE_SANITIZE)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties("extending: an out-of-tree block builds against the installed package and runs through the API and the CLI plugin"
                        PROPERTIES TIMEOUT 300)
+  if(TARGET aidrive_python)  # ... and through the installed Python package
+    set_tests_properties("extending: an out-of-tree block builds against the installed package and runs through the API and the CLI plugin"
+                         PROPERTIES ENVIRONMENT
+                         "AIDRIVE_PYTHON=${AIDRIVE_PYTHON};AIDRIVE_PYTHON_DIR=${AIDRIVE_PYTHON_INSTALL_DIR}")
+  endif()
 endif()

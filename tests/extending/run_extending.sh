@@ -36,4 +36,17 @@ if "$prefix/bin/aidrive" blocks first_order_lag > /dev/null 2>&1; then
   echo "first_order_lag is known without its plugin" >&2
   exit 1
 fi
+# 4. The installed Python package (when the build has it: the test passes AIDRIVE_PYTHON and
+#    the package's folder under the prefix) runs the same diagram, the plugin loaded into
+#    the Python process (docs/python.md).
+if [ -n "${AIDRIVE_PYTHON:-}" ]; then
+  (cd "$tmp" && PYTHONPATH="$prefix/$AIDRIVE_PYTHON_DIR" "$AIDRIVE_PYTHON" -c '
+import math, aidrive
+assert aidrive.__file__.startswith("'"$prefix"'"), aidrive.__file__
+log = aidrive.run("build/lag.yaml")
+e = 1 - math.exp(-(3 - 1) / 0.5)
+t, lag = log["t"][-1], log["lag.out[0]"][-1]
+print(f"aidrive.run: lag.out at t = {t} s: {lag:.9f} (closed form {e:.9f})")
+assert t == 3 and abs(lag - e) < 1e-6')
+fi
 echo "run_extending.sh: ok"

@@ -1,0 +1,91 @@
+# %% [markdown]
+# # A damping sweep from Python
+#
+# Notebook-style (each `# %%` is a cell; Jupyter, VS Code and Spyder run them one by one):
+# run the damped oscillator of examples/damped_oscillator.yaml for several dampings in this
+# process, measure each step response, and plot them with matplotlib. As a script:
+#
+#     PYTHONPATH=build/python python3 examples/python/sweep.py            # from the repository
+#     python3 examples/python/sweep.py --damping 0.2,1,4 --out sweep.png
+#
+# It writes the figure (default runs/python_sweep/sweep.png) and prints a table.
+
+# %%
+import argparse
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless: files only (drop this line in a notebook)
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import aidrive  # noqa: E402
+
+here = os.path.dirname(os.path.abspath(__file__))
+parser = argparse.ArgumentParser(description=__doc__)
+parser.add_argument("--diagram", default=os.path.join(here, "..", "damped_oscillator.yaml"))
+parser.add_argument("--damping", default="0.2,0.4,0.7,1.0,2.0,4.0",
+                    help="comma-separated values of params.damping [1/s]")
+parser.add_argument("--duration", type=float, default=15.0, help="simulated time per run [s]")
+parser.add_argument("--out", default="runs/python_sweep/sweep.png", help="the figure")
+args, _ = parser.parse_known_args()  # parse_known_args: a notebook kernel passes its own
+dampings = [float(d) for d in args.damping.split(",")]
+
+# %% [markdown]
+# ## The runs
+# `aidrive.run` takes the overrides `aidrive run --set` takes, as a dict; each log is a
+# dict of numpy arrays by signal name, with units and labels in `log.attrs`.
+
+# %%
+logs = {d: aidrive.run(args.diagram, set={"params.damping": d}, duration=args.duration)
+        for d in dampings}
+
+
+# %% [markdown]
+# ## Step-response metrics (the step is at t = 1 s, from 0 to 1)
+
+# %%
+def overshoot(t, y, step_time=1.0):
+    """Largest excursion past the final value, % of the step."""
+    after = t >= step_time
+    final = y[-1]
+    step = final - y[after][0]
+    return max(0.0, (y[after].max() - final) / step * 100.0) if step else float("nan")
+
+
+def settling_time(t, y, step_time=1.0, band=0.02):
+    """Time after the step after which y stays within band of the step around its final value."""
+    final, start = y[-1], y[t >= step_time][0]
+    outside = np.nonzero(np.abs(y - final) > band * abs(final - start))[0]
+    return t[outside[-1] + 1] - step_time if len(outside) and outside[-1] + 1 < len(t) else 0.0
+
+
+rows = []
+for d, log in logs.items():
+    t, x = log["t"], log["plant.out[0]"]
+    rows.append((d, overshoot(t, x), settling_time(t, x)))
+print(f"{'damping [1/s]':>14} {'overshoot [%]':>14} {'settling 2% [s]':>16}")
+for d, o, s in rows:
+    print(f"{d:>14g} {o:>14.1f} {s:>16.2f}")
+
+# %% [markdown]
+# ## The figure: every response, and the metrics against the damping
+
+# %%
+fig, (ax_t, ax_m) = plt.subplots(1, 2, figsize=(11, 4))
+for d, log in logs.items():
+    ax_t.plot(log["t"], log["plant.out[0]"], label=f"damping {d:g}")
+unit = log.attrs["units"]["plant.out[0]"]
+ax_t.set(xlabel="t [s]", ylabel="position" + (f" [{unit}]" if unit else ""),
+         title="step responses")
+ax_t.legend(fontsize="small")
+ax_m.plot([r[0] for r in rows], [r[1] for r in rows], "o-", label="overshoot [%]")
+ax_m.set(xlabel="damping [1/s]", xscale="log", ylabel="overshoot [%]", title="the sweep")
+ax_s = ax_m.twinx()
+ax_s.plot([r[0] for r in rows], [r[2] for r in rows], "s--", color="C1", label="settling [s]")
+ax_s.set_ylabel("settling 2% [s]")
+fig.tight_layout()
+os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+fig.savefig(args.out, dpi=100)
+print(f"figure: {args.out}")
