@@ -24,13 +24,18 @@ except KeyboardInterrupt as e:
 def test_sigint_ends_a_run_with_keyboard_interrupt_and_a_complete_log(tmp_path):
     child = subprocess.Popen([sys.executable, "-c", CHILD, OSCILLATOR, str(tmp_path)],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    log_csv = tmp_path / "log.csv"
-    deadline = time.monotonic() + 60
-    while not (log_csv.exists() and log_csv.stat().st_size > 1 << 15):
-        assert child.poll() is None and time.monotonic() < deadline, child.communicate()
-        time.sleep(0.01)
-    child.send_signal(signal.SIGINT)
-    out, err = child.communicate(timeout=60)
+    try:
+        log_csv = tmp_path / "log.csv"
+        deadline = time.monotonic() + 60
+        while not (log_csv.exists() and log_csv.stat().st_size > 1 << 15):
+            assert child.poll() is None and time.monotonic() < deadline, child.communicate()
+            time.sleep(0.01)
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=30)
+    finally:
+        if child.poll() is None:  # not stopped by the interrupt: the test fails, the child goes
+            child.kill()
+            child.wait()
     assert child.returncode != 0 and "KeyboardInterrupt" in err, (out, err)
     seen = json.loads(out)
     rows = read_csv(log_csv)

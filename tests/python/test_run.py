@@ -2,6 +2,7 @@
 # the GIL released while it simulates.
 import os
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -84,18 +85,35 @@ def test_a_diverging_run_raises_runtime_error_with_the_log_so_far():
 
 
 def test_the_gil_is_released_while_it_simulates(tmp_path):
-    # The main thread watches the log grow while the run is under way and stops it; with the
-    # GIL held by the run it could not look before the run had ended (at its full duration).
+    # The main thread sees the log grow while the run is under way. With the GIL held through
+    # the run it could not look before the run had ended, and would see one size only. (poll
+    # is long: the waiting thread runs no Python, which would hand the GIL over, meanwhile.)
+    result = {}
+    worker = threading.Thread(target=lambda: result.update(
+        log=aidrive.run(OSCILLATOR, duration=200, out=tmp_path, poll=1e3)))
+    worker.start()
+    log_csv, sizes = tmp_path / "log.csv", set()
+    while "log" not in result and worker.is_alive():
+        if log_csv.exists():
+            sizes.add(log_csv.stat().st_size)
+        time.sleep(0.001)
+    worker.join()
+    assert result["log"]["t"][-1] == 200
+    assert len(sizes - {0}) >= 2, sizes
+
+
+def test_a_stop_event_stops_the_run_at_its_next_hit(tmp_path):
     stop = threading.Event()
     result = {}
     worker = threading.Thread(target=lambda: result.update(
-        log=aidrive.run(OSCILLATOR, duration=1e5, out=tmp_path, stop=stop, poll=0.01)))
+        log=aidrive.run(OSCILLATOR, duration=2e4, out=tmp_path, stop=stop, poll=0.01)))
     worker.start()
     log_csv = tmp_path / "log.csv"
     while worker.is_alive() and not (log_csv.exists() and log_csv.stat().st_size > 1 << 16):
-        threading.Event().wait(0.005)
+        time.sleep(0.005)
     stop.set()
     worker.join()
     log = result["log"]
-    assert log.interrupted and log["t"][-1] < 1e5
+    assert log.interrupted and log["t"][-1] < 2e4
+    assert log.attrs["stats"]["t_end"] == log["t"][-1]
     assert log.attrs["record"]["status"]["exit"] == 130
