@@ -27,7 +27,8 @@ parser = argparse.ArgumentParser(description=__doc__)
 parser.add_argument("--diagram", default=os.path.join(here, "..", "damped_oscillator.yaml"))
 parser.add_argument("--damping", default="0.2,0.4,0.7,1.0,2.0,4.0",
                     help="comma-separated values of params.damping [1/s]")
-parser.add_argument("--duration", type=float, default=15.0, help="simulated time per run [s]")
+parser.add_argument("--omega2", type=float, default=4.0, help="params.omega2, stiffness / mass [1/s^2]")
+parser.add_argument("--duration", type=float, default=45.0, help="simulated time per run [s]")
 parser.add_argument("--out", default="runs/python_sweep/sweep.png", help="the figure")
 args, _ = parser.parse_known_args()  # parse_known_args: a notebook kernel passes its own
 dampings = [float(d) for d in args.damping.split(",")]
@@ -38,33 +39,40 @@ dampings = [float(d) for d in args.damping.split(",")]
 # dict of numpy arrays by signal name, with units and labels in `log.attrs`.
 
 # %%
-logs = {d: aidrive.run(args.diagram, set={"params.damping": d}, duration=args.duration)
+logs = {d: aidrive.run(args.diagram, set={"params.damping": d, "params.omega2": args.omega2},
+                       duration=args.duration)
         for d in dampings}
 
 
 # %% [markdown]
-# ## Step-response metrics (the step is at t = 1 s, from 0 to 1)
+# ## Step-response metrics
+# The force steps from 0 to 1 at t = 1 s; x'' + damping x' + omega2 x = force settles at
+# x = 1 / omega2, the target of both metrics (a lightly damped run has not settled by the
+# end, so its last value would not do).
 
 # %%
-def overshoot(t, y, step_time=1.0):
-    """Largest excursion past the final value, % of the step."""
+def overshoot(t, y, target, step_time=1.0):
+    """Largest excursion past the target, % of the step."""
     after = t >= step_time
-    final = y[-1]
-    step = final - y[after][0]
-    return max(0.0, (y[after].max() - final) / step * 100.0) if step else float("nan")
+    step = target - y[after][0]
+    return max(0.0, (y[after].max() - target) / step * 100.0)
 
 
-def settling_time(t, y, step_time=1.0, band=0.02):
-    """Time after the step after which y stays within band of the step around its final value."""
-    final, start = y[-1], y[t >= step_time][0]
-    outside = np.nonzero(np.abs(y - final) > band * abs(final - start))[0]
-    return t[outside[-1] + 1] - step_time if len(outside) and outside[-1] + 1 < len(t) else 0.0
+def settling_time(t, y, target, step_time=1.0, band=0.02):
+    """Time after the step after which y stays within band of the step around the target
+    (NaN: not settled by the end of the run)."""
+    step = target - y[t >= step_time][0]
+    outside = np.nonzero(np.abs(y - target) > band * abs(step))[0]
+    if len(outside) == 0:
+        return 0.0
+    return t[outside[-1] + 1] - step_time if outside[-1] + 1 < len(t) else float("nan")
 
 
+target = 1.0 / args.omega2
 rows = []
 for d, log in logs.items():
     t, x = log["t"], log["plant.out[0]"]
-    rows.append((d, overshoot(t, x), settling_time(t, x)))
+    rows.append((d, overshoot(t, x, target), settling_time(t, x, target)))
 print(f"{'damping [1/s]':>14} {'overshoot [%]':>14} {'settling 2% [s]':>16}")
 for d, o, s in rows:
     print(f"{d:>14g} {o:>14.1f} {s:>16.2f}")
@@ -82,6 +90,7 @@ ax_t.set(xlabel="t [s]", ylabel="position" + (f" [{unit}]" if unit else ""),
 ax_t.legend(fontsize="small")
 ax_m.plot([r[0] for r in rows], [r[1] for r in rows], "o-", label="overshoot [%]")
 ax_m.set(xlabel="damping [1/s]", xscale="log", ylabel="overshoot [%]", title="the sweep")
+ax_m.set_xticks(dampings, [f"{d:g}" for d in dampings])
 ax_s = ax_m.twinx()
 ax_s.plot([r[0] for r in rows], [r[2] for r in rows], "s--", color="C1", label="settling [s]")
 ax_s.set_ylabel("settling 2% [s]")
