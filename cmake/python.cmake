@@ -35,9 +35,10 @@ if(aidrive_python_missing STREQUAL "")
   set(AIDRIVE_PYTHON ${Python3_EXECUTABLE})
   message(STATUS "aidrive: the Python package builds for ${Python3_EXECUTABLE} (${Python3_VERSION})")
 elseif(AIDRIVE_REQUIRE_ALL)
-  message(FATAL_ERROR "aidrive: AIDRIVE_REQUIRE_ALL=ON and ${aidrive_python_missing} is missing "
-                      "(scripts/install-deps.sh installs it; or -DAIDRIVE_WITH_PYTHON=OFF)")
+  message(FATAL_ERROR "aidrive: AIDRIVE_REQUIRE_ALL=ON, but the Python package lacks "
+                      "${aidrive_python_missing} (scripts/install-deps.sh installs it; or "
+                      "-DAIDRIVE_WITH_PYTHON=OFF)")
 else()
-  message(WARNING "aidrive: the Python package is skipped: ${aidrive_python_missing} is missing "
+  message(WARNING "aidrive: the Python package is skipped: it lacks ${aidrive_python_missing} "
                   "(scripts/install-deps.sh installs it)")
 endif()
