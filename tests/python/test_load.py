@@ -28,6 +28,9 @@ def test_load_reads_back_a_run_folder_with_units_and_its_record(tmp_path):
     assert isinstance(table, aidrive.Table) and not isinstance(table, pd.DataFrame)
     assert np.array_equal(table["plant.truth.v_x"], log["plant.truth.v_x"])
     assert table.attrs["units"] == df.attrs["units"]
+    # The record runs again to the same log, as `aidrive run runs/x/run.yaml` does.
+    again = aidrive.run(tmp_path / "run.yaml")
+    assert all(np.array_equal(again[name], log[name]) for name in log)
 
 
 STUDY = """

@@ -58,6 +58,12 @@ def test_overrides_apply_as_with_set_and_duration_wins(tmp_path):
     assert log.attrs["record"]["status"]["result"] == "completed"
 
 
+def test_a_diagram_may_be_given_as_yaml_text():
+    text = open(OSCILLATOR).read()
+    log = aidrive.run(text, set=["force.after=3"], duration=2)
+    assert log["force.out[0]"][-1] == 3.0 and log.attrs["diagram_name"] == "damped_oscillator"
+
+
 def test_a_typo_in_a_set_key_raises_input_error_naming_it():
     with pytest.raises(aidrive.InputError) as e:
         aidrive.run(OSCILLATOR, set={"force.aftr": 2}, duration=1)
