@@ -41,9 +41,10 @@ add_custom_command(TARGET aidrive_python POST_BUILD
 # Changes of the .py files also re-run the copy.
 set_property(TARGET aidrive_python APPEND PROPERTY LINK_DEPENDS ${aidrive_python_sources})
 
-# Debian's python3 finds /usr/local/lib/python3/dist-packages itself, so with the default
+# Debian's python3 searches /usr/local/lib/python3.X/dist-packages, so with the default
 # prefix `import aidrive` works without PYTHONPATH.
-set(AIDRIVE_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+set(AIDRIVE_PYTHON_INSTALL_DIR
+    lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages CACHE STRING
     "where `cmake --install` puts the aidrive Python package, relative to the prefix")
 install(TARGETS aidrive_python LIBRARY DESTINATION ${AIDRIVE_PYTHON_INSTALL_DIR}/aidrive)
 install(FILES ${aidrive_python_sources} DESTINATION ${AIDRIVE_PYTHON_INSTALL_DIR}/aidrive)
