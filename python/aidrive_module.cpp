@@ -138,10 +138,17 @@ class Run {
     d_ = req.text ? load_diagram_string(req.diagram, registry, overrides)
                   : load_diagram_file(req.diagram, registry, overrides);
     if (!req.out.empty()) open_output();
-    sim_.emplace(*d_.diagram, d_.time);
-    tee_.emplace(memory_, csv_ ? &*csv_ : nullptr);
-    sim_->set_log(&*tee_, d_.log);
-    sim_->set_stop_flag(&stop_);
+    try {
+      sim_.emplace(*d_.diagram, d_.time);
+      tee_.emplace(memory_, csv_ ? &*csv_ : nullptr);
+      sim_->set_log(&*tee_, d_.log);  // InputError for a logged signal that does not exist
+      sim_->set_stop_flag(&stop_);
+    } catch (const std::exception& e) {
+      // As the CLI: the record says how the run ended (not "running").
+      finish(nullptr, dynamic_cast<const InputError*>(&e) != nullptr ? 2 : 1, e.what(),
+             std::chrono::steady_clock::now());
+      throw;
+    }
   }
 
   /// Simulates (no Python here: called without the GIL). Errors are kept for the caller.
