@@ -11,6 +11,7 @@ endif()
 
 option(AIDRIVE_WITH_ROS "Build the ROS 1 I/O block (plant/ros) when ROS is found" ON)
 option(AIDRIVE_WITH_ROS2 "Build the ROS 2 I/O block over Cyclone DDS (plant/ros2) when Cyclone is found" ON)
+option(AIDRIVE_WITH_PYTHON "Build the Python package (python/) when pybind11 and Python 3 are found" ON)
 option(AIDRIVE_TESTS "Build the tests" ON)
 option(AIDRIVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Precompiled headers: Eigen (and Catch2 in the tests) are most of the compile time of a
@@ -20,12 +21,15 @@ option(AIDRIVE_FUZZ "Build the libFuzzer target tests/fuzz (clang++ only; its ow
 # CI sets this (scripts/setup.sh, scripts/test.sh): what a developer's build may skip
 # with a warning (ROS 1 missing, heap-allocation counting unavailable) is an error here,
 # so a lost dependency cannot make tests vanish while CI stays green.
-option(AIDRIVE_REQUIRE_ALL "Fail when ROS 1, Cyclone DDS or the tests' allocation counting is unavailable" OFF)
+option(AIDRIVE_REQUIRE_ALL "Fail when ROS 1, Cyclone DDS, the Python package's dependencies or the tests' allocation counting is unavailable" OFF)
 if(AIDRIVE_REQUIRE_ALL AND NOT AIDRIVE_WITH_ROS)
   message(FATAL_ERROR "aidrive: AIDRIVE_REQUIRE_ALL=ON needs AIDRIVE_WITH_ROS=ON")
 endif()
 if(AIDRIVE_REQUIRE_ALL AND NOT AIDRIVE_WITH_ROS2)
   message(FATAL_ERROR "aidrive: AIDRIVE_REQUIRE_ALL=ON needs AIDRIVE_WITH_ROS2=ON")
+endif()
+if(AIDRIVE_REQUIRE_ALL AND NOT AIDRIVE_WITH_PYTHON)
+  message(FATAL_ERROR "aidrive: AIDRIVE_REQUIRE_ALL=ON needs AIDRIVE_WITH_PYTHON=ON")
 endif()
 if(AIDRIVE_WITH_ROS2)
   # idlc generates the ROS 2 message types as C (plant/ros2); CMake enables a language
@@ -40,6 +44,9 @@ find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+if(AIDRIVE_WITH_PYTHON)
+  include(cmake/python.cmake)
+endif()
 
 if(AIDRIVE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -74,6 +81,9 @@ add_subdirectory(analysis)
 add_subdirectory(blocks)
 add_subdirectory(plant)
 add_subdirectory(engine/cli)
+if(AIDRIVE_PYTHON_FOUND)
+  add_subdirectory(python)
+endif()
 include(cmake/install.cmake)
 
 if(AIDRIVE_TESTS)
