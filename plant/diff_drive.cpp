@@ -19,10 +19,16 @@ DiffDrive::DiffDrive(const Params& p)
   add_output("wheel_speed", 2);
 }
 
+void diff_drive_wheel_speeds(double v, double omega, double radius, double separation,
+                             double wheels[2]) {
+  wheels[0] = (v - omega * separation / 2) / radius;
+  wheels[1] = (v + omega * separation / 2) / radius;
+}
+
 void DiffDrive::output(const Context& c, std::span<Vector> y) {
-  const double v = c.u(0)[0], omega = c.u(0)[1];
-  y[0][0] = (v - omega * separation_ / 2) / radius_;
-  y[0][1] = (v + omega * separation_ / 2) / radius_;
+  double w[2];
+  diff_drive_wheel_speeds(c.u(0)[0], c.u(0)[1], radius_, separation_, w);
+  y[0] << w[0], w[1];
 }
 
 }  // namespace aidrive

@@ -10,6 +10,11 @@
 
 namespace aidrive {
 
+/// The wheel speeds [w_L, w_R] (rad/s) of body velocity v (m/s), omega (rad/s) for wheel
+/// radius r and separation B (the formula above), also for the ROS 2 robot side's cmd_vel.
+void diff_drive_wheel_speeds(double v, double omega, double radius, double separation,
+                             double wheels[2]);
+
 class DiffDrive : public Block {
  public:
   explicit DiffDrive(const Params& p);

@@ -31,13 +31,21 @@ const char* mode_name(DriveMode m) {
 }
 
 Limited limit_command(const CommandLimits& limits, const Vector& command, Vector& out) {
+  const double b[2] = {limits.bound(), limits.bound()};
+  return limit_each(b, command, out);
+}
+
+Limited limit_each(const double bounds[2], const Vector& command, Vector& out) {
   if (!command.allFinite()) {
     out.setZero();
     return Limited::not_finite;
   }
-  const double b = limits.bound();
-  out = command.cwiseMax(-b).cwiseMin(b);
-  return (out.array() != command.array()).any() ? Limited::clamped : Limited::ok;
+  bool clamped = false;
+  for (int i = 0; i < 2; ++i) {
+    out[i] = std::clamp(command[i], -bounds[i], bounds[i]);
+    clamped = clamped || out[i] != command[i];
+  }
+  return clamped ? Limited::clamped : Limited::ok;
 }
 
 void send_stop_sequence(const std::function<void(DriveMode, double, double)>& send, DriveMode mode,

@@ -34,6 +34,10 @@ enum class Limited { ok, clamped, not_finite };
 /// limits, or zero when any element is NaN or infinite (never sent as is).
 Limited limit_command(const CommandLimits& limits, const Vector& command, Vector& out);
 
+/// The same with a bound per element: `out[i]` within [-bounds[i], bounds[i]] (a body
+/// velocity [v, omega] has one for each).
+Limited limit_each(const double bounds[2], const Vector& command, Vector& out);
+
 /// The stop sequence every stop path of a robot block ends with: the zero command in
 /// `mode` for `stop_hold` s at `rate` (at least once), then MODE_NONE (motors off), each
 /// through `send`. Returns when the last one is handed to `send`.

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <chrono>
 #include <cstdlib>
 
 #include "engine/errors.hpp"
@@ -57,6 +58,29 @@ const char* reliability_name(Reliability r) {
   return r == Reliability::reliable ? "reliable" : "best_effort";
 }
 
+Route parse_route(const Params& p, const std::string& name) {
+  const std::string r = p.string(name, "cmd_drive");
+  if (r == "cmd_drive") return Route::cmd_drive;
+  if (r == "cmd_vel") return Route::cmd_vel;
+  p.fail(name, "expected cmd_drive or cmd_vel, got '" + r + "'");
+}
+
+TwistType parse_twist_type(const Params& p, const std::string& name) {
+  const std::string t = p.string(name, "twist_stamped");
+  if (t == "twist") return TwistType::twist;
+  if (t == "twist_stamped") return TwistType::twist_stamped;
+  p.fail(name, "expected twist (Humble) or twist_stamped (Jazzy), got '" + t + "'");
+}
+
+const char* twist_type_name(TwistType t) {
+  return t == TwistType::twist ? "geometry_msgs::msg::dds_::Twist_"
+                               : "geometry_msgs::msg::dds_::TwistStamped_";
+}
+
+const char* twist_message(TwistType t) {
+  return t == TwistType::twist ? "geometry_msgs/msg/Twist" : "geometry_msgs/msg/TwistStamped";
+}
+
 dds_qos_t* ros2_qos(Reliability reliability, int depth) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(
@@ -84,6 +108,14 @@ int domain_id(const Params& p) {
     return static_cast<int>(d);
   }
   return 0;
+}
+
+void wall_stamp(std::int32_t& sec, std::uint32_t& nanosec) {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  sec = static_cast<std::int32_t>(ns / 1000000000);
+  nanosec = static_cast<std::uint32_t>(ns % 1000000000);
 }
 
 const char* policy_name(dds_qos_policy_id_t id) {

@@ -6,6 +6,7 @@
 
 #include <dds/dds.h>
 
+#include <cstdint>
 #include <string>
 
 #include "engine/params.hpp"
@@ -31,12 +32,29 @@ enum class Reliability { best_effort, reliable };
 Reliability parse_reliability(const Params& p, const std::string& name, Reliability fallback);
 const char* reliability_name(Reliability r);
 
+/// How commands reach a J100's wheels: cmd_drive (clearpath_platform_msgs/Drive, to the
+/// MCU) or cmd_vel (a body velocity, to twist_mux and the platform's diff-drive controller).
+enum class Route { cmd_drive, cmd_vel };
+/// `cmd_drive` | `cmd_vel`, read from parameter `name` (default cmd_drive).
+Route parse_route(const Params& p, const std::string& name = "route");
+/// cmd_vel's message: geometry_msgs/Twist (Humble) or TwistStamped (Jazzy).
+enum class TwistType { twist, twist_stamped };
+/// `twist` | `twist_stamped`, read from parameter `name` (default twist_stamped).
+TwistType parse_twist_type(const Params& p, const std::string& name = "cmd_vel_type");
+/// The DDS type name of `t` ("geometry_msgs::msg::dds_::TwistStamped_").
+const char* twist_type_name(TwistType t);
+/// The ROS 2 message of `t` ("geometry_msgs/msg/TwistStamped"), for messages.
+const char* twist_message(TwistType t);
+
 /// QoS as ROS 2 sets it: `reliability`, volatile, keep last `depth`, XCDR1 data
 /// representation (Fast DDS of Jazzy accepts XCDR1 only). The caller deletes it.
 dds_qos_t* ros2_qos(Reliability reliability, int depth);
 
 /// The domain id: parameter `domain` if set, else ROS_DOMAIN_ID (as ROS 2), else 0.
 int domain_id(const Params& p);
+
+/// The wall clock (system_clock, ROS time) as a header stamp's sec and nanosec.
+void wall_stamp(std::int32_t& sec, std::uint32_t& nanosec);
 
 /// The name of a QoS policy id ("reliability", "durability", ...), for messages.
 const char* policy_name(dds_qos_policy_id_t id);

@@ -25,6 +25,9 @@ using robot_io::Stream;
 // Keep last 5 on every endpoint (the J100's cmd_drive and IMU QoS; joint states are
 // read as the newest only anyway).
 constexpr int kDepth = 5;
+// cmd_vel: reliable, keep last 10, as a ROS 2 publisher's default QoS (a reliable writer
+// matches a reliable or a best-effort reader).
+constexpr int kTwistDepth = 10;
 // s between two looks at discovery and the QoS statuses.
 constexpr double kWatchPeriod = 0.02;
 
@@ -34,12 +37,19 @@ double stamp_seconds(const builtin_interfaces_msg_dds__Time_& t) {
 
 }  // namespace
 
-std::string intruder_refusal(const std::string& topic, const std::string& writer) {
+std::string intruder_refusal(Route route, const std::string& topic, const std::string& writer) {
+  if (route == Route::cmd_vel)
+    return fmt::format(
+        "{0} is also written by {1}: two body-velocity sources would interleave on the same "
+        "twist_mux input; stop that writer first, or set exclusive: false if it is not a "
+        "command source",
+        topic, writer);
   return fmt::format(
       "{0} is also written by {1}: two command sources would interleave on the motors. On a "
       "J100 this is Clearpath's platform (its ros2_control_node writes cmd_drive at 50 Hz): "
-      "stop it first (docs/hardware-ros2.md, \"Stop the platform's cmd_drive writer\"), or set "
-      "exclusive: false if that writer is not a command source",
+      "stop it first (docs/hardware-ros2.md, \"Stop the platform's cmd_drive writer\"), or use "
+      "route: cmd_vel (through twist_mux, with the platform running), or set exclusive: false "
+      "if that writer is not a command source",
       topic, writer);
 }
 
@@ -50,7 +60,9 @@ struct JackalDdsLink::Impl {
   Participant participant;
   dds_entity_t js_reader = 0, imu_reader = 0, cmd_writer = 0, publications = 0, participants = 0;
   dds_guid_t own_writer{};
-  clearpath_platform_msgs_msg_dds__Drive_ msg{};  // the sending thread only
+  clearpath_platform_msgs_msg_dds__Drive_ msg{};  // the sending thread only, as these two
+  geometry_msgs_msg_dds__Twist_ twist{};
+  geometry_msgs_msg_dds__TwistStamped_ stamped{};
   long sent = 0;
   bool closed = false;
   std::thread watch;
@@ -70,7 +82,9 @@ struct JackalDdsLink::Impl {
       : topics(t),
         who(w),
         joints(t.left_joints, t.right_joints, t.wheel_speed_bound),
-        participant(t.domain, w) {}
+        participant(t.domain, w) {
+    stamped.header.frame_id = const_cast<char*>("base_link");  // the J100's base frame
+  }
 
   dds_entity_t reader(const dds_topic_descriptor_t* desc, const std::string& name, Reliability r,
                       void (*on_data)(dds_entity_t, void*)) {
@@ -265,10 +279,12 @@ struct JackalDdsLink::Impl {
     if (problem.empty() && dds_get_offered_incompatible_qos_status(cmd_writer, &o) == 0 &&
         o.total_count > 0)
       problem = fmt::format(
-          "the best-effort writer of {} found {} reader(s) it cannot match: incompatible {} "
-          "(the J100's motor driver reads cmd_drive best effort; a reliable reader does not)",
-          topics.cmd, o.total_count,
-          policy_name(static_cast<dds_qos_policy_id_t>(o.last_policy_id)));
+          "the {} writer of {} found {} reader(s) it cannot match: incompatible {} ({})",
+          topics.route == Route::cmd_vel ? "reliable" : "best-effort", topics.cmd, o.total_count,
+          policy_name(static_cast<dds_qos_policy_id_t>(o.last_policy_id)),
+          topics.route == Route::cmd_vel
+              ? "twist_mux reads cmd_vel volatile with ROS 2's default QoS"
+              : "the J100's motor driver reads cmd_drive best effort; a reliable reader does not");
     dds_publication_matched_status_t pm{};
     dds_get_publication_matched_status(cmd_writer, &pm);
     std::lock_guard<std::mutex> lock(m);
@@ -306,8 +322,15 @@ JackalDdsLink::JackalDdsLink(const JackalDdsTopics& t, const std::string& who)
                            t.joint_states_qos, &Impl::on_joint_states);
   }
   I.imu_reader = I.reader(&sensor_msgs_msg_dds__Imu__desc, t.imu, t.imu_qos, &Impl::on_imu);
-  const dds_entity_t cmd = make_topic(p, &clearpath_platform_msgs_msg_dds__Drive__desc, t.cmd, who);
-  dds_qos_t* q = ros2_qos(Reliability::best_effort, kDepth);  // as the J100's cmd_drive
+  const bool twist = t.route == Route::cmd_vel;
+  const dds_topic_descriptor_t* desc = !twist ? &clearpath_platform_msgs_msg_dds__Drive__desc
+                                       : t.twist_type == TwistType::twist
+                                           ? &geometry_msgs_msg_dds__Twist__desc
+                                           : &geometry_msgs_msg_dds__TwistStamped__desc;
+  const dds_entity_t cmd = make_topic(p, desc, t.cmd, who);
+  // cmd_drive as the J100's own writer; cmd_vel as a ROS 2 publisher's default.
+  dds_qos_t* q = twist ? ros2_qos(Reliability::reliable, kTwistDepth)
+                       : ros2_qos(Reliability::best_effort, kDepth);
   I.cmd_writer = dds_create_writer(p, cmd, q, nullptr);
   dds_delete_qos(q);
   if (I.cmd_writer < 0)
@@ -337,7 +360,7 @@ std::string JackalDdsLink::wait_connected(double timeout, bool exclusive,
     if (interrupted && interrupted()) return "interrupted while waiting to connect";
     if (!I.qos_problem.empty()) return I.qos_problem;
     if (exclusive && !I.other_writers.empty())
-      return intruder_refusal(I.topics.cmd, I.other_writers.begin()->second);
+      return intruder_refusal(I.topics.route, I.topics.cmd, I.other_writers.begin()->second);
     const bool ready =
         I.joint_states.stats.count > 0 && I.imu_data.stats.count > 0 && I.matched > 0;
     // Connected, and discovery looked at once more since: a writer found together with
@@ -359,8 +382,13 @@ std::string JackalDdsLink::wait_connected(double timeout, bool exclusive,
       sensor(I.imu_reader, I.topics.imu, I.imu_data);
       if (I.matched == 0)
         missing.push_back(fmt::format(
-            "no reader of {} matched (is the robot's platform or jackal_sim_node2 running?)",
-            I.topics.cmd));
+            "no reader of {} matched (is the robot's platform or jackal_sim_node2 running?{})",
+            I.topics.cmd,
+            I.topics.route == Route::cmd_vel
+                ? fmt::format(" twist_mux reads {} here: Twist on Humble, TwistStamped on Jazzy "
+                              "(cmd_vel_type)",
+                              twist_message(I.topics.twist_type))
+                : ""));
       if (missing.empty()) missing.push_back("discovery did not settle");
       return fmt::format(
           "not connected after connect_timeout = {} s (DDS domain {}; the namespace, the domain "
@@ -400,6 +428,23 @@ void JackalDdsLink::send(DriveMode mode, double left, double right) {
   I.msg.drivers[0] = static_cast<float>(left);   // LEFT = 0
   I.msg.drivers[1] = static_cast<float>(right);  // RIGHT = 1
   if (dds_write(I.cmd_writer, &I.msg) == 0) ++I.sent;
+}
+
+void JackalDdsLink::send_twist(double v, double omega) {
+  Impl& I = *impl_;
+  if (I.closed) return;
+  geometry_msgs_msg_dds__Twist_& tw =
+      I.topics.twist_type == TwistType::twist ? I.twist : I.stamped.twist;
+  tw.linear.x = v;
+  tw.angular.z = omega;
+  dds_return_t rc;
+  if (I.topics.twist_type == TwistType::twist) {
+    rc = dds_write(I.cmd_writer, &I.twist);
+  } else {
+    wall_stamp(I.stamped.header.stamp.sec, I.stamped.header.stamp.nanosec);
+    rc = dds_write(I.cmd_writer, &I.stamped);
+  }
+  if (rc == 0) ++I.sent;
 }
 
 void JackalDdsLink::close() {

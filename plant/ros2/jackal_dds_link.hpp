@@ -23,8 +23,10 @@ using robot_io::StreamStats;
 
 struct JackalDdsTopics {
   int domain = 0;
-  /// DDS topic names (ros2_topic()).
+  /// DDS topic names (ros2_topic()); `cmd` is cmd_drive's or cmd_vel's, as `route` says.
   std::string joint_states, imu, cmd;
+  Route route = Route::cmd_drive;
+  TwistType twist_type = TwistType::twist_stamped;  ///< cmd_vel's message (route cmd_vel)
   /// The wheel speeds from the MCU's motors/feedback (measured_velocity of each driver,
   /// best effort) instead of joint states; `feedback` is its topic.
   bool wheels_from_feedback = false;
@@ -67,8 +69,11 @@ class JackalDdsLink {
   std::string intruder() const;
   /// The QoS incompatibility found ("" if none), naming the topic and the policy.
   std::string qos_problem() const;
-  /// Writes one clearpath_platform_msgs/Drive (no allocation).
+  /// Writes one clearpath_platform_msgs/Drive (route cmd_drive; no allocation).
   void send(DriveMode mode, double left, double right);
+  /// Writes one body velocity on cmd_vel (route cmd_vel): linear.x = v m/s, angular.z =
+  /// omega rad/s, the rest zero; TwistStamped's stamp is the wall clock, frame base_link.
+  void send_twist(double v, double omega);
   /// Stops the watch thread and deletes the participant (idempotent).
   void close();
   bool open() const;
@@ -86,7 +91,7 @@ class JackalDdsLink {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The refusal for another writer on the command topic.
-std::string intruder_refusal(const std::string& topic, const std::string& writer);
+/// The refusal for another writer on the command topic of `route`.
+std::string intruder_refusal(Route route, const std::string& topic, const std::string& writer);
 
 }  // namespace aidrive::dds_io

@@ -74,9 +74,21 @@ BlockDoc JackalRos2::doc(const BlockDoc* sim) {
       "jackal_ros2",
       "The Jackal over ROS 2 (a J100 on Humble or Jazzy, or jackal_sim_node2) through plain "
       "Cyclone DDS, with jackal_sim's ports: platform/joint_states, sensors/imu_0/data in, "
-      "clearpath_platform_msgs/Drive on platform/motors/cmd_drive out (best effort), at `rate` "
-      "on the wall clock; stops the robot on every stop",
-      {{"mode", "", "velocity (wheel speeds, rad/s) | pwm (duty in [-1, 1]): the Drive mode sent"},
+      "clearpath_platform_msgs/Drive on platform/motors/cmd_drive out (best effort) or, route "
+      "cmd_vel, a body velocity to twist_mux, at `rate` on the wall clock; stops the robot on "
+      "every stop",
+      {{"mode", "",
+        "velocity (wheel speeds, rad/s) | pwm (duty in [-1, 1]): the Drive mode sent; twist "
+        "([v, omega] in m/s, rad/s) with route: cmd_vel"},
+       {"route", "cmd_drive",
+        "cmd_drive (Drive to the MCU; the platform's own writer stopped) | cmd_vel (body "
+        "velocity to twist_mux's external input, the platform running; mode twist)"},
+       {"cmd_vel_topic", "cmd_vel", "route cmd_vel: twist_mux's external input (0.5 s timeout)"},
+       {"cmd_vel_type", "twist_stamped",
+        "route cmd_vel: twist (geometry_msgs/Twist, Humble) | twist_stamped (TwistStamped, "
+        "Jazzy)"},
+       {"linear_limit", "2", "m/s, route cmd_vel: |v| (the J100's top speed)"},
+       {"angular_limit", "4", "rad/s, route cmd_vel: |omega| (the J100 controller's limit)"},
        {"rate", "500", "Hz: hits (latest sensors out, command written)"},
        {"namespace", "j100_0000", "the robot's ROS 2 namespace (robot.yaml system.ros2.namespace)"},
        {"domain", "ROS_DOMAIN_ID or 0", "DDS domain id (robot.yaml's ROS_DOMAIN_ID)"},
@@ -85,7 +97,7 @@ BlockDoc JackalRos2::doc(const BlockDoc* sim) {
         "sensor_msgs/Imu: angular_velocity.z, linear_acceleration.x/y (data_raw without the "
         "platform service; then imu_qos: best_effort)"},
        {"cmd_topic", "platform/motors/cmd_drive",
-        "clearpath_platform_msgs/Drive, written at `rate`"},
+        "route cmd_drive: clearpath_platform_msgs/Drive, written at `rate`"},
        {"wheel_source", "joint_states",
         "joint_states | feedback: w_L, w_R from the MCU's motors/feedback (measured_velocity; "
         "what is left when the platform service is stopped) instead of joint states"},
@@ -108,7 +120,8 @@ BlockDoc JackalRos2::doc(const BlockDoc* sim) {
        {"trigger", "none",
         "none | joint_states: each accepted joint-states sample releases the next hit at once"}},
       {{"command", "2",
-        "[left, right]: wheel speeds in rad/s (mode velocity) or PWM duty (mode pwm)"}},
+        "[left, right]: wheel speeds in rad/s (mode velocity) or PWM duty (mode pwm); [v, "
+        "omega] in m/s, rad/s (mode twist, route cmd_vel)"}},
       {jackal_ports::encoders("the latest platform/joint_states"),
        jackal_ports::imu("the latest IMU sample")}};
   if (sim) {
@@ -130,14 +143,16 @@ JackalRos2::JackalRos2(const Params& p)
       stop_hold_(p.number("stop_hold", 0.1)),
       exclusive_(p.boolean("exclusive", true)),
       trigger_joint_states_(joint_states_trigger(p)) {
-  limits_.mode = robot_io::parse_drive_mode(p);
+  read_command_route(p);
   limits_.velocity_limit = p.number("velocity_limit", 20.4);
   const std::string ns = p.string("namespace", "j100_0000");
   dds_io::require_ros2_name(p, "namespace", ns, true);
   topics_.domain = dds_io::domain_id(p);
   topics_.joint_states = topic(p, ns, "joint_states_topic", "platform/joint_states");
   topics_.imu = topic(p, ns, "imu_topic", "sensors/imu_0/data");
-  topics_.cmd = topic(p, ns, "cmd_topic", "platform/motors/cmd_drive");
+  topics_.cmd = topics_.route == dds_io::Route::cmd_vel
+                    ? topic(p, ns, "cmd_vel_topic", "cmd_vel")
+                    : topic(p, ns, "cmd_topic", "platform/motors/cmd_drive");
   topics_.feedback = topic(p, ns, "feedback_topic", "platform/motors/feedback");
   const std::string source = p.string("wheel_source", "joint_states");
   if (source != "joint_states" && source != "feedback")
@@ -173,6 +188,34 @@ JackalRos2::JackalRos2(const Params& p)
   add_input("command", 2);
   add_output("encoders", 2);
   add_output("imu", 3);
+}
+
+// route cmd_drive: mode velocity | pwm; route cmd_vel: mode twist and its message type.
+void JackalRos2::read_command_route(const Params& p) {
+  topics_.route = dds_io::parse_route(p);
+  const std::string mode = p.string("mode");
+  if (topics_.route == dds_io::Route::cmd_drive) {
+    if (mode == "twist")
+      p.fail("mode",
+             "twist ([v, omega]) is a body velocity: it goes through cmd_vel and twist_mux; set "
+             "route: cmd_vel");
+    limits_.mode = robot_io::parse_drive_mode(p);
+    return;
+  }
+  p.require(mode == "twist", "mode",
+            "route: cmd_vel sends a body velocity: expected twist ([v, omega]), got '" + mode + "'");
+  topics_.twist_type = dds_io::parse_twist_type(p);
+  twist_limits_[0] = p.number("linear_limit", 2.0);
+  twist_limits_[1] = p.number("angular_limit", 4.0);
+  for (auto [v, n] : {std::pair{twist_limits_[0], "linear_limit"}, {twist_limits_[1], "angular_limit"}})
+    p.require(std::isfinite(v) && v > 0, n, "must be positive and finite");
+}
+
+void JackalRos2::send(DriveMode mode, double a, double b) {
+  if (topics_.route == dds_io::Route::cmd_vel)
+    run_->dds->send_twist(a, b);  // the stop sequence's MODE_NONE: one more zero Twist
+  else
+    run_->dds->send(mode, a, b);
 }
 
 JackalRos2::~JackalRos2() {
@@ -214,7 +257,8 @@ void JackalRos2::output(const Context& c, std::span<Vector> y) {
   dds_io::JackalDdsSample& s = R.sample;
   dds.sample(s);
   if (s.qos_problem) stop(dds.qos_problem());
-  if (exclusive_ && s.intruder) stop(dds_io::intruder_refusal(dds.cmd_topic(), dds.intruder()));
+  if (exclusive_ && s.intruder)
+    stop(dds_io::intruder_refusal(topics_.route, dds.cmd_topic(), dds.intruder()));
   const double js_age = seconds(s.joint_states_at, now), imu_age = seconds(s.imu_at, now);
   if (js_age > timeout_) stop(silence(dds.joint_states_topic(), js_age, dds.joint_states_stats()));
   if (imu_age > timeout_) stop(silence(dds.imu_topic(), imu_age, dds.imu_stats()));
@@ -233,7 +277,10 @@ std::string JackalRos2::silence(const std::string& topic, double age,
 
 void JackalRos2::update(const Context& c, VecMap xd_next) {
   Run& R = *run_;
-  switch (robot_io::limit_command(limits_, c.u(0), sent_)) {
+  const bool twist = topics_.route == dds_io::Route::cmd_vel;
+  const robot_io::Limited limited = twist ? robot_io::limit_each(twist_limits_, c.u(0), sent_)
+                                          : robot_io::limit_command(limits_, c.u(0), sent_);
+  switch (limited) {
     case robot_io::Limited::not_finite:
       ++R.not_finite;
       xd_next.setZero();
@@ -244,7 +291,7 @@ void JackalRos2::update(const Context& c, VecMap xd_next) {
     case robot_io::Limited::ok:
       break;
   }
-  R.dds->send(limits_.mode, sent_[0], sent_[1]);
+  send(limits_.mode, sent_[0], sent_[1]);
   xd_next = sent_;
 }
 
@@ -254,7 +301,7 @@ void JackalRos2::finish(bool normal) {
   R.finished = true;
   const bool can_send = R.dds && R.dds->open();
   if (can_send) {
-    robot_io::send_stop_sequence([&R](DriveMode m, double l, double r) { R.dds->send(m, l, r); },
+    robot_io::send_stop_sequence([this](DriveMode m, double a, double b) { send(m, a, b); },
                                  limits_.mode, rate_, stop_hold_);
     std::this_thread::sleep_for(std::chrono::duration<double>(kLinger));
     R.dds->close();
@@ -264,8 +311,11 @@ void JackalRos2::finish(bool normal) {
     const std::string why = !R.stop_reason.empty() ? R.stop_reason
                             : stop_requested()     ? std::string("interrupted")
                                                    : std::string("the run ended with an error");
+    const char* sent = topics_.route == dds_io::Route::cmd_vel
+                           ? "sent the zero body velocity (zero Twist) on cmd_vel"
+                           : "sent the zero command and MODE_NONE";
     std::fprintf(stderr, "jackal_ros2 '%s': stopped (%s); %s\n", name_.c_str(), why.c_str(),
-                 can_send ? "sent the zero command and MODE_NONE" : "nothing sent (not connected)");
+                 can_send ? sent : "nothing sent (not connected)");
   }
 }
 
@@ -280,10 +330,12 @@ std::vector<std::string> JackalRos2::report() const {
                   topics_.domain, dds.joint_states_topic(), js.count, js.max_gap * 1e3,
                   robot_io::rejections(js), dds.imu_topic(), imu.count, imu.max_gap * 1e3,
                   robot_io::rejections(imu)),
-      fmt::format("{}: {} samples written, mode {} ({} commands clamped, {} not finite and not "
-                  "sent)",
-                  dds.cmd_topic(), dds.sent(), robot_io::mode_name(limits_.mode), R.clamped,
-                  R.not_finite),
+      fmt::format("{}: {} samples written, {} ({} commands clamped, {} not finite and not sent)",
+                  dds.cmd_topic(), dds.sent(),
+                  topics_.route == dds_io::Route::cmd_vel
+                      ? std::string(dds_io::twist_message(topics_.twist_type))
+                      : "mode " + std::string(robot_io::mode_name(limits_.mode)),
+                  R.clamped, R.not_finite),
       fmt::format("timing: {} hits at {} Hz, {} later than half a period, max lateness {:.3f} ms",
                   R.hits, rate_, R.late, R.max_lateness * 1e3)};
 }

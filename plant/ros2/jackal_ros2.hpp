@@ -2,7 +2,11 @@
 // over plain Cyclone DDS (no ROS 2 installation), with the ports of jackal_sim: input
 // `command` -> <namespace>/platform/motors/cmd_drive (clearpath_platform_msgs/Drive,
 // best effort), outputs `encoders` <- platform/joint_states and `imu` <-
-// sensors/imu_0/data. It runs at `rate` against the wall clock; the DDS topic and type
+// sensors/imu_0/data. With `route: cmd_vel` (and mode twist) the command is a body
+// velocity [v, omega] -> <namespace>/cmd_vel (geometry_msgs/Twist on Humble,
+// TwistStamped on Jazzy: cmd_vel_type; reliable), twist_mux's external input, which the
+// platform's diff-drive controller turns into wheel speeds: the platform keeps running.
+// It runs at `rate` against the wall clock; the DDS topic and type
 // names are ROS 2's ("rt/..."; "<pkg>::msg::dds_::<Msg>_"), so ROS 2 nodes see it.
 //
 // At each hit: output() gives the latest samples (each side the average of its named
@@ -12,8 +16,8 @@
 // implausible, a joint missing or named twice are rejected and named), another DDS
 // writer on cmd_drive (found through discovery; unless exclusive: false), or an
 // endpoint that cannot match because of its QoS stop the run (RuntimeError); on every
-// stop finish() sends the zero command for `stop_hold` and then MODE_NONE, then deletes
-// the participant. start() waits up to `connect_timeout` for both sensors and a matched
+// stop finish() sends the zero command for `stop_hold` and then MODE_NONE (cmd_vel: one
+// more zero Twist), then deletes the participant. start() waits up to `connect_timeout` for both sensors and a matched
 // cmd_drive reader, and returns at once on a stop request (Ctrl-C).
 // Discrete state: the command last sent [left, right] (what the motors hold).
 #pragma once
@@ -29,6 +33,8 @@
 #include "plant/ros2/jackal_dds_link.hpp"
 
 namespace aidrive {
+
+using robot_io::DriveMode;
 
 class JackalRos2 : public Block {
  public:
@@ -53,9 +59,13 @@ class JackalRos2 : public Block {
   [[noreturn]] void stop(const std::string& why);
   std::string silence(const std::string& topic, double age,
                       const robot_io::StreamStats& stats) const;
+  void read_command_route(const Params& p);
+  /// Writes the limited command: a Drive on cmd_drive, a Twist on cmd_vel.
+  void send(DriveMode mode, double a, double b);
 
   std::string name_;
   robot_io::CommandLimits limits_;
+  double twist_limits_[2] = {0, 0};  ///< route cmd_vel: |v| m/s, |omega| rad/s
   double rate_, timeout_, connect_timeout_, stop_hold_;
   bool exclusive_, trigger_joint_states_;
   dds_io::JackalDdsTopics topics_;

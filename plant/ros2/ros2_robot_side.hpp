@@ -8,7 +8,11 @@
 // each with its side's speed, positions integrated; reliable, depth 1) at
 // `joint_states_rate`, with platform/motors/feedback (each side's measured velocity and
 // travel; best effort) at the same rate, and `imu` as sensors/imu_0/data (reliable,
-// depth 5) at `imu_rate`.
+// depth 5) at `imu_rate`. It also reads <namespace>/cmd_vel (geometry_msgs Twist or
+// TwistStamped: cmd_vel_type; reliable, keep last 1, as twist_mux reads it) and does what
+// twist_mux and the platform's diff-drive controller do: the body velocity becomes wheel
+// speeds in velocity mode, w = (v -+ omega B / 2) / r (plant/diff_drive.hpp), dropped
+// after `timeout` as twist_mux's 0.5 s. The newer of the two commands wins.
 #pragma once
 
 #include <memory>
@@ -39,8 +43,10 @@ class Ros2RobotSide : public Block {
   struct Link;
   int domain_;
   double rate_, joint_states_rate_, imu_rate_, timeout_;
+  double wheel_radius_, wheel_separation_;
   dds_io::Reliability imu_qos_;
-  std::string cmd_topic_, joint_states_topic_, imu_topic_, feedback_topic_;
+  dds_io::TwistType twist_type_;
+  std::string cmd_topic_, cmd_vel_topic_, joint_states_topic_, imu_topic_, feedback_topic_;
   std::unique_ptr<Link> link_;
 };
 
