@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <thread>
 
@@ -135,6 +136,64 @@ DriveRecorder::~DriveRecorder() {
 }
 
 std::vector<DriveRecord> DriveRecorder::records() const {
+  std::lock_guard<std::mutex> lock(impl_->m);
+  return impl_->records;
+}
+
+struct TwistRecorder::Impl {
+  dds_io::Participant participant{test_domain(), "the test's cmd_vel recorder"};
+  dds_io::TwistType type;
+  mutable std::mutex m;
+  std::vector<TwistRecord> records;
+
+  explicit Impl(dds_io::TwistType t) : type(t) {}
+
+  void add(const geometry_msgs_msg_dds__Twist_& t, double stamp, const char* frame) {
+    std::lock_guard<std::mutex> lock(m);
+    records.push_back({t.linear.x, t.angular.z,
+                       std::abs(t.linear.y) + std::abs(t.linear.z) + std::abs(t.angular.x) +
+                           std::abs(t.angular.y),
+                       stamp, frame ? frame : ""});
+  }
+
+  static void on_data(dds_entity_t rd, void* arg) {
+    auto* self = static_cast<Impl*>(arg);
+    void* buf[1] = {nullptr};
+    dds_sample_info_t info[1];
+    while (dds_take(rd, buf, info, 1, 1) > 0) {
+      if (info[0].valid_data) {
+        if (self->type == dds_io::TwistType::twist) {
+          self->add(*static_cast<const geometry_msgs_msg_dds__Twist_*>(buf[0]), 0.0, nullptr);
+        } else {
+          const auto* s = static_cast<const geometry_msgs_msg_dds__TwistStamped_*>(buf[0]);
+          self->add(s->twist, s->header.stamp.sec + 1e-9 * s->header.stamp.nanosec,
+                    s->header.frame_id);
+        }
+      }
+      dds_return_loan(rd, buf, 1);
+      buf[0] = nullptr;
+    }
+  }
+};
+
+TwistRecorder::TwistRecorder(dds_io::TwistType type) : impl_(std::make_unique<Impl>(type)) {
+  const dds_entity_t p = impl_->participant.get();
+  // Keep last 1 as twist_mux; the listener takes each sample as it arrives.
+  dds_qos_t* q = dds_io::ros2_qos(dds_io::Reliability::reliable, 1);
+  dds_listener_t* l = dds_create_listener(impl_.get());
+  dds_lset_data_available(l, &Impl::on_data);
+  const auto* desc = type == dds_io::TwistType::twist ? &geometry_msgs_msg_dds__Twist__desc
+                                                      : &geometry_msgs_msg_dds__TwistStamped__desc;
+  dds_create_reader(p, dds_io::make_topic(p, desc, j100_topic("cmd_vel"), "recorder"), q, l);
+  dds_delete_listener(l);
+  dds_delete_qos(q);
+}
+
+TwistRecorder::~TwistRecorder() {
+  impl_->participant.close();
+}
+
+std::vector<TwistRecord> TwistRecorder::records() const {
   std::lock_guard<std::mutex> lock(impl_->m);
   return impl_->records;
 }

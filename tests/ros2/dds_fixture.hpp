@@ -56,6 +56,26 @@ class DriveRecorder {
   std::unique_ptr<Impl> impl_;
 };
 
+struct TwistRecord {
+  double v, omega;          ///< linear.x, angular.z
+  double other;             ///< the sum of |linear.y|, |linear.z|, |angular.x|, |angular.y|
+  double stamp;             ///< TwistStamped's header.stamp, s (0 for Twist)
+  std::string frame_id;     ///< TwistStamped's header.frame_id
+};
+
+/// A reader of cmd_vel as twist_mux's (reliable, keep last 1) in the given type: every
+/// sample received.
+class TwistRecorder {
+ public:
+  explicit TwistRecorder(dds_io::TwistType type);
+  ~TwistRecorder();
+  std::vector<TwistRecord> records() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// The robot's sensor writers in this process, publishing at 50 Hz what the test sets
 /// (joint names and velocities, motors/feedback's driver fault; the IMU at rest), with
 /// the J100's QoS.

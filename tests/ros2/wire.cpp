@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <regex>
 #include <set>
@@ -91,31 +92,67 @@ std::vector<std::string> samples(const std::vector<std::string>& subs, const std
   return out;
 }
 
-}  // namespace
+using Endpoints = std::map<std::pair<std::string, std::string>, std::set<Announced>>;
 
-TEST_CASE(
-    "on the wire (Wireshark's RTPS dissector) each endpoint announces a J100's topic name, type "
-    "name, QoS and XCDR1, and a Drive sample is 16 bytes of CDR_LE with the mode and drivers sent",
-    "[ros2]") {
+const std::string be = "BEST_EFFORT_RELIABILITY_QOS", rel = "RELIABLE_RELIABILITY_QOS",
+                  vol = "VOLATILE_DURABILITY_QOS", last = "KEEP_LAST_HISTORY_QOS",
+                  xcdr1 = "XCDR_DATA_REPRESENTATION";
+
+/// That the writer ("w") or reader ("r") of the J100 topic `name` announced exactly
+/// `expected` (one announcement per type written on it).
+void check_endpoint(const Endpoints& eps, const char* kind, const std::string& name,
+                    const std::set<Announced>& expected) {
+  INFO(kind << " " << name);
+  const auto it = eps.find({kind, test::j100_topic(name)});
+  REQUIRE(it != eps.end());
+  REQUIRE(it->second.size() == expected.size());  // every announcement of a type the same
+  auto want = expected.begin();
+  for (const Announced& a : it->second) {
+    CHECK(a.type == want->type);
+    CHECK(a.reliability == want->reliability);
+    CHECK(a.durability == want->durability);
+    CHECK(a.history == want->history);
+    CHECK(a.depth == want->depth);
+    CHECK(a.representation == want->representation);
+    ++want;
+  }
+}
+
+/// The serialized payloads (hex, after the 4-byte encapsulation) of the samples of `topic`
+/// in full, from the dissector's fields (its -V text shortens data beyond 36 bytes); a
+/// packet that also carries another topic's submessages is left out.
+std::vector<std::string> full_samples(const std::string& pcap, const std::string& topic) {
+  auto fields = test::run_program({"tshark", "-r", pcap, "--enable-heuristic", "rtps_udp", "-Y",
+                                   "rtps.issueData", "-T", "fields", "-e", "rtps.param.topicName",
+                                   "-e", "rtps.issueData", "-E", "separator=|"},
+                                  60s, test::dds_env());
+  REQUIRE(fields.code == 0);
+  std::vector<std::string> out;
+  std::istringstream lines(fields.out);
+  for (std::string line; std::getline(lines, line);) {
+    const auto bar = line.find('|');
+    if (bar == std::string::npos) continue;
+    std::istringstream topics(line.substr(0, bar)), data(line.substr(bar + 1));
+    bool only_this = true;
+    for (std::string t; std::getline(topics, t, ',');) only_this = only_this && t == topic;
+    if (!only_this) continue;
+    for (std::string d; std::getline(data, d, ',');) out.push_back(d);
+  }
+  return out;
+}
+
+/// The DATA submessages of a loopback capture (dumpcap, this domain's ports) taken while
+/// `runs` runs, as Wireshark's RTPS dissector decodes them.
+std::vector<std::string> captured(const std::string& dir, const std::function<void()>& runs) {
   const auto& env = test::dds_env();
-  test::TempDir dir("aidrive_ros2_wire");
-  const std::string pcap = dir.path() + "/cap.pcapng";
+  const std::string pcap = dir + "/cap.pcapng";
   const int base = 7400 + 250 * test::test_domain();  // this domain's ports (DDS-RTPS 9.6.1.1)
   test::ChildProcess capture(
       {"dumpcap", "-i", "lo", "-f",
        "udp portrange " + std::to_string(base) + "-" + std::to_string(base + 249), "-w", pcap},
-      dir.path() + "/dumpcap", env);
+      dir + "/dumpcap", env);
   REQUIRE(test::wait_until([&] { return capture.err().find("File:") != std::string::npos; }, 10s));
-  {
-    test::ChildProcess node({test::jackal_sim_node2()}, dir.path() + "/node", env);
-    // [2, 3] rad/s from t = 0.2 s, then the stop sequence at t = 0.5 s.
-    auto run =
-        test::run_program(test::aidrive_run(dir.path() + "/run",
-                                            {"--set", "time.duration=0.5", "--set", "up.time=0.2"}),
-                          30s, env);
-    INFO(run.out << run.err);
-    REQUIRE(run.code == 0);
-  }
+  runs();
   // libpcap hands dumpcap the loopback packets in blocks (on a timeout when traffic
   // stops): stop it only once the file has stopped growing, or the run's last samples
   // (the stop sequence) are still in the kernel's ring.
@@ -137,24 +174,30 @@ TEST_CASE(
   auto decoded = test::run_program(
       {"tshark", "-r", pcap, "--enable-heuristic", "rtps_udp", "-Y", "rtps", "-V"}, 60s, env);
   REQUIRE(decoded.code == 0);
-  const auto subs = submessages(decoded.out);
+  return submessages(decoded.out);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "on the wire (Wireshark's RTPS dissector) each endpoint announces a J100's topic name, type "
+    "name, QoS and XCDR1, and a Drive sample is 16 bytes of CDR_LE with the mode and drivers sent",
+    "[ros2]") {
+  test::TempDir dir("aidrive_ros2_wire");
+  // [2, 3] rad/s from t = 0.2 s, then the stop sequence at t = 0.5 s.
+  const auto subs = captured(dir.path(), [&] {
+    test::ChildProcess node({test::jackal_sim_node2()}, dir.path() + "/node", test::dds_env());
+    auto run =
+        test::run_program(test::aidrive_run(dir.path() + "/run",
+                                            {"--set", "time.duration=0.5", "--set", "up.time=0.2"}),
+                          30s, test::dds_env());
+    INFO(run.out << run.err);
+    REQUIRE(run.code == 0);
+  });
   const auto eps = endpoints(subs);
-  auto check = [&](const char* kind, const std::string& name, Announced expected) {
-    INFO(kind << " " << name);
-    const auto it = eps.find({kind, test::j100_topic(name)});
-    REQUIRE(it != eps.end());
-    REQUIRE(it->second.size() == 1);  // every announcement of it the same
-    const Announced& a = *it->second.begin();
-    CHECK(a.type == expected.type);
-    CHECK(a.reliability == expected.reliability);
-    CHECK(a.durability == expected.durability);
-    CHECK(a.history == expected.history);
-    CHECK(a.depth == expected.depth);
-    CHECK(a.representation == expected.representation);
+  auto check = [&](const char* kind, const std::string& name, const Announced& expected) {
+    check_endpoint(eps, kind, name, {expected});
   };
-  const std::string be = "BEST_EFFORT_RELIABILITY_QOS", rel = "RELIABLE_RELIABILITY_QOS",
-                    vol = "VOLATILE_DURABILITY_QOS", last = "KEEP_LAST_HISTORY_QOS",
-                    xcdr1 = "XCDR_DATA_REPRESENTATION";
   const std::string drive = "clearpath_platform_msgs::msg::dds_::Drive_",
                     joints = "sensor_msgs::msg::dds_::JointState_",
                     imu = "sensor_msgs::msg::dds_::Imu_";
@@ -176,4 +219,61 @@ TEST_CASE(
   CHECK(std::find(drives.begin(), drives.end(), "000000000000000000000000") != drives.end());
   INFO(drives.size() << " Drive samples");
   CHECK(drives.back() == "ff0000000000000000000000");
+}
+
+TEST_CASE(
+    "on the wire (Wireshark's RTPS dissector) the cmd_vel endpoints announce twist_mux's input "
+    "with Twist or TwistStamped, reliable, and a sample is the CDR_LE layout of the body "
+    "velocity sent",
+    "[ros2]") {
+  test::TempDir dir("aidrive_ros2_wire_twist");
+  // One run in each type, [0.3, 0.6] from t = 0.2 s, the stop at t = 0.5 s.
+  const auto subs = captured(dir.path(), [&] {
+    for (const std::string type : {"twist", "twist_stamped"}) {
+      test::ChildProcess node({test::jackal_sim_node2(), "--set", "robot.cmd_vel_type=" + type},
+                              dir.path() + "/node_" + type, test::dds_env());
+      auto run = test::run_program(
+          test::aidrive_run(dir.path() + "/run_" + type,
+                            {"--set", "time.duration=0.5", "--set", "up.time=0.2", "--set",
+                             "plant.route=cmd_vel", "--set", "plant.mode=twist", "--set",
+                             "plant.cmd_vel_type=" + type, "--set", "up.after=[0.3,0.6]"}),
+          30s, test::dds_env());
+      INFO(run.out << run.err);
+      REQUIRE(run.code == 0);
+    }
+  });
+  const Endpoints eps = endpoints(subs);
+  const std::string twist = "geometry_msgs::msg::dds_::Twist_",
+                    stamped = "geometry_msgs::msg::dds_::TwistStamped_";
+  // jackal_ros2's writers: reliable, keep last 10 (a ROS 2 publisher's default)
+  check_endpoint(eps, "w", "cmd_vel",
+                 {{twist, rel, vol, last, "10", xcdr1}, {stamped, rel, vol, last, "10", xcdr1}});
+  // jackal_sim_node2's readers, as twist_mux's: reliable, keep last 1
+  check_endpoint(eps, "r", "cmd_vel",
+                 {{twist, rel, vol, last, "1", xcdr1}, {stamped, rel, vol, last, "1", xcdr1}});
+
+  // linear (x, y, z), angular (x, y, z): six little-endian doubles, 0.3 and 0.6 at x and z.
+  const std::string moving = "333333333333d33f" + std::string(64, '0') + "333333333333e33f";
+  const std::string zero(96, '0');
+  std::vector<std::string> plain, with_header;
+  // 48 bytes a Twist, 72 a TwistStamped (below); the packets' other submessages (discovery
+  // data sent along) have other sizes.
+  for (const auto& d : full_samples(dir.path() + "/cap.pcapng", test::j100_topic("cmd_vel")))
+    if (d.size() == 96 || d.size() == 144) (d.size() == 96 ? plain : with_header).push_back(d);
+  INFO(plain.size() << " Twist, " << with_header.size() << " TwistStamped samples");
+  REQUIRE(!plain.empty());
+  REQUIRE(!with_header.empty());
+  CHECK(std::count(plain.begin(), plain.end(), moving) > 10);
+  CHECK(plain.back() == zero);
+  // TwistStamped: stamp (sec, nanosec) | frame_id as CDR string: length 10, "base_link\0" |
+  // 2 bytes padding to the doubles' 8-byte alignment | the Twist: 72 bytes.
+  const std::string frame = "0a000000" "626173655f6c696e6b00" "0000";
+  int stamped_moving = 0;
+  for (const auto& d : with_header) {
+    CHECK(d.substr(0, 16) != std::string(16, '0'));  // a stamp
+    CHECK(d.substr(16, 32) == frame);
+    stamped_moving += d.substr(48) == moving;
+  }
+  CHECK(stamped_moving > 10);
+  CHECK(with_header.back().substr(48) == zero);
 }
