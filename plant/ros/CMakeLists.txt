@@ -123,6 +123,9 @@ target_include_directories(aidrive_ros_link SYSTEM PRIVATE ${AIDRIVE_MSG_INCLUDE
                            ${AIDRIVE_ROSBAG_INCLUDES} ${std_msgs_INCLUDE_DIRS})
 target_link_libraries(aidrive_ros_link PUBLIC fmt::fmt ${roscpp_LIBRARIES}
                       ${sensor_msgs_LIBRARIES} ${AIDRIVE_ROSBAG_LIBRARIES} ${std_msgs_LIBRARIES})
+# The ROS-free parts it uses (plant/sensor_latch.*, sensor_checks.*), linked without
+# aidrive_plant's C++20 usage requirements.
+target_link_libraries(aidrive_ros_link PUBLIC "$<LINK_ONLY:aidrive_plant>")
 
 # --- the block library (C++20, no ROS header) ----------------------------------------
 add_library(aidrive_ros

@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "plant/ros/queue_node.hpp"
-#include "plant/sensor_checks.hpp"
+#include "plant/sensor_latch.hpp"
 
 namespace aidrive::ros_io {
 
@@ -25,8 +25,6 @@ static_assert(static_cast<int>(DriveMode::none) == jackal_msgs::Drive::MODE_NONE
 namespace {
 
 using robot_io::kImuSize;
-using robot_io::kSides;
-using robot_io::Stream;
 // s to wait, once the robot is connected, for the command topic's other listed subscribers.
 constexpr double kSubscriberGrace = 1.0;
 
@@ -61,7 +59,7 @@ std::string intruder_message(const std::string& topic, const std::string& node) 
 
 struct JackalLink::Impl {
   JackalTopics topics;
-  robot_io::WheelJoints joints;  // the configured joints, what a message must hold
+  robot_io::SensorLatch sensors;  // the latest valid messages
   std::shared_ptr<Handles> ros;
   jackal_msgs::Drive msg;  // publishing thread only
   long sent = 0;
@@ -71,10 +69,7 @@ struct JackalLink::Impl {
   std::string cmd_topic, joint_states_topic, imu_topic;
 
   mutable std::mutex m;  // guards the fields below
-  std::condition_variable arrived, wake;
-  double wheels[kSides] = {0.0, 0.0}, imu[kImuSize] = {0.0, 0.0, 0.0};
-  double joint_states_stamp = 0.0;
-  Stream joint_states, imu_data;
+  std::condition_variable wake;
   Clock::time_point master_ok = Clock::now();
   bool master_checked = false;
   int listed_subscribers = 0;  // of the command topic, as the master lists them
@@ -82,43 +77,21 @@ struct JackalLink::Impl {
 
   explicit Impl(const JackalTopics& t)
       : topics(t),
-        joints(t.left_joints, t.right_joints, t.wheel_speed_bound),
+        sensors({t.left_joints, t.right_joints, t.wheel_speed_bound, t.gyro_bound, t.acc_bound,
+                 t.on_joint_states}),
         ros(std::make_shared<Handles>(t.ns)) {}
 
   // Each side: the average of its named joints (the front and rear wheels are linked).
   void on_joint_states(const sensor_msgs::JointState::ConstPtr& js) {
-    const auto now = Clock::now();
-    double sides[kSides] = {0.0, 0.0};
-    std::string field;
-    std::string why = joints.check(
+    sensors.joint_states(
         js->name.size(), [&](std::size_t i) -> std::string_view { return js->name[i]; },
-        js->velocity.size(), js->velocity.data(), sides, field);
-    std::lock_guard<std::mutex> lock(m);
-    if (!why.empty()) {
-      joint_states.rejected(field, std::move(why));
-      return;
-    }
-    std::copy(sides, sides + kSides, wheels);
-    joint_states_stamp = js->header.stamp.toSec();
-    joint_states.arrived(now);
-    arrived.notify_all();
-    if (topics.on_joint_states) topics.on_joint_states();
+        js->velocity.size(), js->velocity.data(), js->header.stamp.toSec());
   }
 
   void on_imu(const sensor_msgs::Imu::ConstPtr& in) {
-    const auto now = Clock::now();
     const double values[kImuSize] = {in->angular_velocity.z, in->linear_acceleration.x,
                                      in->linear_acceleration.y};
-    std::string field;
-    std::string why = robot_io::check_imu(values, topics.gyro_bound, topics.acc_bound, field);
-    std::lock_guard<std::mutex> lock(m);
-    if (!why.empty()) {
-      imu_data.rejected(field, std::move(why));
-      return;
-    }
-    std::copy(values, values + kImuSize, imu);
-    imu_data.arrived(now);
-    arrived.notify_all();
+    sensors.imu(values);
   }
 
   // Asks the master who publishes the command topic: its answer proves it alive,
@@ -142,7 +115,7 @@ struct JackalLink::Impl {
         for (const auto& n : nodes)
           if (n != self) intruder = n;
       }
-      arrived.notify_all();
+      sensors.notify();
       wake.wait_for(lock, std::chrono::duration<double>(topics.master_period),
                     [&] { return !running.load(); });
     }
@@ -185,8 +158,7 @@ std::string JackalLink::wait_connected(double timeout, bool exclusive,
     const bool subscribed = connected > 0;
     std::unique_lock<std::mutex> lock(I.m);
     if (exclusive && !I.intruder.empty()) return intruder_refusal(I.cmd_topic, I.intruder);
-    if (I.joint_states.stats.count > 0 && I.imu_data.stats.count > 0 && subscribed &&
-        I.master_checked) {
+    if (I.sensors.both_arrived() && subscribed && I.master_checked) {
       // Also every other subscriber the master lists (e.g. `rosbag record` beside the
       // robot) before the first command, so that none misses the run's start; a
       // registered subscriber that never connects (a dead node's stale entry) is given
@@ -198,15 +170,15 @@ std::string JackalLink::wait_connected(double timeout, bool exclusive,
     }
     if (Clock::now() >= deadline) {
       std::vector<std::string> missing;
-      auto sensor = [&](const ros::Subscriber& sub, const Stream& s) {
-        if (s.stats.count > 0) return;
+      auto sensor = [&](const ros::Subscriber& sub, const StreamStats& s) {
+        if (s.count > 0) return;
         std::string line = fmt::format("no {} message ({} publishers, {} messages rejected",
-                                       sub.getTopic(), sub.getNumPublishers(), s.stats.rejected);
-        if (!s.stats.first_rejection.empty()) line += ": " + s.stats.first_rejection;
+                                       sub.getTopic(), sub.getNumPublishers(), s.rejected);
+        if (!s.first_rejection.empty()) line += ": " + s.first_rejection;
         missing.push_back(line + ")");
       };
-      sensor(h.joint_states_sub, I.joint_states);
-      sensor(h.imu_sub, I.imu_data);
+      sensor(h.joint_states_sub, I.sensors.joint_states_stats());
+      sensor(h.imu_sub, I.sensors.imu_stats());
       if (!subscribed)
         missing.push_back(fmt::format(
             "no subscriber on {} (is jackal_node or jackal_sim_node running?)", I.cmd_topic));
@@ -214,18 +186,15 @@ std::string JackalLink::wait_connected(double timeout, bool exclusive,
       return fmt::format("not connected after connect_timeout = {} s (master {}): {}", timeout,
                          master_uri(), fmt::join(missing, "; "));
     }
-    I.arrived.wait_for(lock, std::chrono::milliseconds(10));
+    lock.unlock();
+    I.sensors.wait_for(std::chrono::milliseconds(10));
   }
 }
 
 void JackalLink::sample(JackalSample& s) const {
   const Impl& I = *impl_;
+  I.sensors.sample(s);
   std::lock_guard<std::mutex> lock(I.m);
-  std::copy(I.wheels, I.wheels + kSides, s.wheels);
-  std::copy(I.imu, I.imu + kImuSize, s.imu);
-  s.joint_states_at = I.joint_states.last;
-  s.joint_states_stamp = I.joint_states_stamp;
-  s.imu_at = I.imu_data.last;
   s.master_ok = I.master_ok;
   s.intruder = !I.intruder.empty();
 }
@@ -279,13 +248,11 @@ bool JackalLink::stop(double deadline) {
 }
 
 StreamStats JackalLink::joint_states_stats() const {
-  std::lock_guard<std::mutex> lock(impl_->m);
-  return impl_->joint_states.stats;
+  return impl_->sensors.joint_states_stats();
 }
 
 StreamStats JackalLink::imu_stats() const {
-  std::lock_guard<std::mutex> lock(impl_->m);
-  return impl_->imu_data.stats;
+  return impl_->sensors.imu_stats();
 }
 
 long JackalLink::sent() const {

@@ -13,7 +13,7 @@
 
 #include "plant/ros/drive_mode.hpp"
 #include "plant/ros/ros_node.hpp"
-#include "plant/sensor_checks.hpp"
+#include "plant/sensor_latch.hpp"
 
 namespace aidrive::ros_io {
 
@@ -31,12 +31,10 @@ struct JackalTopics {
   std::function<void()> on_joint_states;
 };
 
-/// What the link knows at one instant (copied without allocation).
-struct JackalSample {
-  double wheels[2] = {0.0, 0.0};    ///< [w_L, w_R] rad/s
-  double imu[3] = {0.0, 0.0, 0.0};  ///< [gyro z, acc x, acc y]
-  Clock::time_point joint_states_at{}, imu_at{}, master_ok{};
-  double joint_states_stamp = 0.0;  ///< header.stamp of the latest /joint_states, s (ROS time)
+/// What the link knows at one instant (copied without allocation): the sensors (their
+/// joint_states_stamp in ROS time), and
+struct JackalSample : robot_io::SensorSample {
+  Clock::time_point master_ok{};
   bool intruder = false;            ///< another node publishes the command topic
 };
 

@@ -20,7 +20,6 @@ namespace {
 
 using robot_io::kImuSize;
 using robot_io::kSides;
-using robot_io::Stream;
 
 // Keep last 5 on every endpoint (the J100's cmd_drive and IMU QoS; joint states are
 // read as the newest only anyway).
@@ -56,7 +55,7 @@ std::string intruder_refusal(Route route, const std::string& topic, const std::s
 struct JackalDdsLink::Impl {
   JackalDdsTopics topics;
   std::string who;
-  robot_io::WheelJoints joints;
+  robot_io::SensorLatch sensors;
   Participant participant;
   dds_entity_t js_reader = 0, imu_reader = 0, cmd_writer = 0, publications = 0, participants = 0;
   dds_guid_t own_writer{};
@@ -69,10 +68,7 @@ struct JackalDdsLink::Impl {
   std::atomic<bool> running{true};
 
   mutable std::mutex m;  // guards the fields below
-  std::condition_variable changed, wake;
-  double wheels[kSides] = {0.0, 0.0}, imu[kImuSize] = {0.0, 0.0, 0.0};
-  double joint_states_stamp = 0.0;
-  Stream joint_states, imu_data;
+  std::condition_variable wake;
   std::map<dds_instance_handle_t, std::string> other_writers;  // on the command topic
   std::string qos_problem;
   int matched = 0;
@@ -81,7 +77,8 @@ struct JackalDdsLink::Impl {
   Impl(const JackalDdsTopics& t, const std::string& w)
       : topics(t),
         who(w),
-        joints(t.left_joints, t.right_joints, t.wheel_speed_bound),
+        sensors({t.left_joints, t.right_joints, t.wheel_speed_bound, t.gyro_bound, t.acc_bound,
+                 t.on_joint_states}),
         participant(t.domain, w) {
     stamped.header.frame_id = const_cast<char*>("base_link");  // the J100's base frame
   }
@@ -144,19 +141,10 @@ struct JackalDdsLink::Impl {
   }
 
   void accept_feedback(const clearpath_platform_msgs_msg_dds__Feedback_& f) {
-    const auto now = Clock::now();
     std::string field;
     std::string why = check_feedback(f, field);
-    std::lock_guard<std::mutex> lock(m);
-    if (!why.empty()) {
-      joint_states.rejected(field, std::move(why));
-      return;
-    }
-    for (int s = 0; s < kSides; ++s) wheels[s] = f.drivers[s].measured_velocity;
-    joint_states_stamp = stamp_seconds(f.header.stamp);
-    joint_states.arrived(now);
-    changed.notify_all();
-    if (topics.on_joint_states) topics.on_joint_states();
+    const double w[kSides] = {f.drivers[0].measured_velocity, f.drivers[1].measured_velocity};
+    sensors.wheel_speeds(w, stamp_seconds(f.header.stamp), field, std::move(why));
   }
 
   void take_joint_states(dds_entity_t rd) {
@@ -171,22 +159,9 @@ struct JackalDdsLink::Impl {
   }
 
   void accept_joint_states(const sensor_msgs_msg_dds__JointState_& js) {
-    const auto now = Clock::now();
-    double sides[kSides] = {0.0, 0.0};
-    std::string field;
-    std::string why = joints.check(
+    sensors.joint_states(
         js.name._length, [&](std::size_t i) -> std::string_view { return js.name._buffer[i]; },
-        js.velocity._length, js.velocity._buffer, sides, field);
-    std::lock_guard<std::mutex> lock(m);
-    if (!why.empty()) {
-      joint_states.rejected(field, std::move(why));
-      return;
-    }
-    std::copy(sides, sides + kSides, wheels);
-    joint_states_stamp = stamp_seconds(js.header.stamp);
-    joint_states.arrived(now);
-    changed.notify_all();
-    if (topics.on_joint_states) topics.on_joint_states();
+        js.velocity._length, js.velocity._buffer, stamp_seconds(js.header.stamp));
   }
 
   void take_imu(dds_entity_t rd) {
@@ -200,19 +175,9 @@ struct JackalDdsLink::Impl {
   }
 
   void accept_imu(const sensor_msgs_msg_dds__Imu_& in) {
-    const auto now = Clock::now();
     const double values[kImuSize] = {in.angular_velocity.z, in.linear_acceleration.x,
                                      in.linear_acceleration.y};
-    std::string field;
-    std::string why = robot_io::check_imu(values, topics.gyro_bound, topics.acc_bound, field);
-    std::lock_guard<std::mutex> lock(m);
-    if (!why.empty()) {
-      imu_data.rejected(field, std::move(why));
-      return;
-    }
-    std::copy(values, values + kImuSize, imu);
-    imu_data.arrived(now);
-    changed.notify_all();
+    sensors.imu(values);
   }
 
   // The name a participant gives itself (ROS 2 and Cyclone set the entity name), or "".
@@ -300,7 +265,7 @@ struct JackalDdsLink::Impl {
       watch_qos();
       lock.lock();
       ++watch_passes;
-      changed.notify_all();
+      sensors.notify();
       wake.wait_for(lock, std::chrono::duration<double>(kWatchPeriod),
                     [&] { return !running.load(); });
     }
@@ -361,25 +326,24 @@ std::string JackalDdsLink::wait_connected(double timeout, bool exclusive,
     if (!I.qos_problem.empty()) return I.qos_problem;
     if (exclusive && !I.other_writers.empty())
       return intruder_refusal(I.topics.route, I.topics.cmd, I.other_writers.begin()->second);
-    const bool ready =
-        I.joint_states.stats.count > 0 && I.imu_data.stats.count > 0 && I.matched > 0;
+    const bool ready = I.sensors.both_arrived() && I.matched > 0;
     // Connected, and discovery looked at once more since: a writer found together with
     // the robot's endpoints is not missed.
     if (ready && !ready_pass) ready_pass = I.watch_passes;
     if (ready && I.watch_passes > *ready_pass + 1) return {};
     if (Clock::now() >= deadline) {
       std::vector<std::string> missing;
-      auto sensor = [&](dds_entity_t rd, const std::string& topic, const Stream& s) {
-        if (s.stats.count > 0) return;
+      auto sensor = [&](dds_entity_t rd, const std::string& topic, const StreamStats& s) {
+        if (s.count > 0) return;
         dds_subscription_matched_status_t sm{};
         dds_get_subscription_matched_status(rd, &sm);
         std::string line = fmt::format("no {} sample ({} writers matched, {} samples rejected",
-                                       topic, sm.current_count, s.stats.rejected);
-        if (!s.stats.first_rejection.empty()) line += ": " + s.stats.first_rejection;
+                                       topic, sm.current_count, s.rejected);
+        if (!s.first_rejection.empty()) line += ": " + s.first_rejection;
         missing.push_back(line + ")");
       };
-      sensor(I.js_reader, I.topics.joint_states, I.joint_states);
-      sensor(I.imu_reader, I.topics.imu, I.imu_data);
+      sensor(I.js_reader, I.topics.joint_states, I.sensors.joint_states_stats());
+      sensor(I.imu_reader, I.topics.imu, I.sensors.imu_stats());
       if (I.matched == 0)
         missing.push_back(fmt::format(
             "no reader of {} matched (is the robot's platform or jackal_sim_node2 running?{})",
@@ -395,18 +359,16 @@ std::string JackalDdsLink::wait_connected(double timeout, bool exclusive,
           "and the network interface must be the robot's): {}",
           timeout, I.topics.domain, fmt::join(missing, "; "));
     }
-    I.changed.wait_for(lock, std::chrono::milliseconds(10));
+    lock.unlock();
+    I.sensors.wait_for(std::chrono::milliseconds(10));
+    lock.lock();
   }
 }
 
 void JackalDdsLink::sample(JackalDdsSample& s) const {
   const Impl& I = *impl_;
+  I.sensors.sample(s);
   std::lock_guard<std::mutex> lock(I.m);
-  std::copy(I.wheels, I.wheels + kSides, s.wheels);
-  std::copy(I.imu, I.imu + kImuSize, s.imu);
-  s.joint_states_at = I.joint_states.last;
-  s.joint_states_stamp = I.joint_states_stamp;
-  s.imu_at = I.imu_data.last;
   s.intruder = !I.other_writers.empty();
   s.qos_problem = !I.qos_problem.empty();
 }
@@ -465,13 +427,11 @@ bool JackalDdsLink::open() const {
 }
 
 StreamStats JackalDdsLink::joint_states_stats() const {
-  std::lock_guard<std::mutex> lock(impl_->m);
-  return impl_->joint_states.stats;
+  return impl_->sensors.joint_states_stats();
 }
 
 StreamStats JackalDdsLink::imu_stats() const {
-  std::lock_guard<std::mutex> lock(impl_->m);
-  return impl_->imu_data.stats;
+  return impl_->sensors.imu_stats();
 }
 
 long JackalDdsLink::sent() const {

@@ -1,8 +1,8 @@
 // The DDS side of jackal_ros2: readers of the Jackal's joint states and IMU, the
 // cmd_drive writer, and a thread that watches discovery (another writer on cmd_drive)
 // and the QoS statuses (a reader or writer that cannot match because of its QoS).
-// Cyclone DDS's C API; samples are taken in Cyclone's listener threads and checked
-// with plant/sensor_checks.hpp, as jackal_ros does.
+// Cyclone DDS's C API; samples are taken in Cyclone's listener threads, checked and kept
+// by plant/sensor_latch.hpp (as jackal_ros's are).
 #pragma once
 
 #include <functional>
@@ -13,7 +13,7 @@
 
 #include "plant/drive_mode.hpp"
 #include "plant/ros2/dds_common.hpp"
-#include "plant/sensor_checks.hpp"
+#include "plant/sensor_latch.hpp"
 
 namespace aidrive::dds_io {
 
@@ -41,12 +41,8 @@ struct JackalDdsTopics {
   std::function<void()> on_joint_states;
 };
 
-/// What the link knows at one instant (copied without allocation).
-struct JackalDdsSample {
-  double wheels[2] = {0.0, 0.0};    ///< [w_L, w_R] rad/s
-  double imu[3] = {0.0, 0.0, 0.0};  ///< [gyro z, acc x, acc y]
-  Clock::time_point joint_states_at{}, imu_at{};
-  double joint_states_stamp = 0.0;  ///< header.stamp of the latest joint states, s
+/// What the link knows at one instant (copied without allocation): the sensors, and
+struct JackalDdsSample : robot_io::SensorSample {
   bool intruder = false;            ///< another writer on the command topic
   bool qos_problem = false;         ///< an endpoint cannot match because of QoS
 };
