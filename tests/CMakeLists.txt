@@ -53,7 +53,7 @@ add_test(NAME "repo: the standalone check catches each kind of citation and allo
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repo/standalone.sh --self)
 
 # The mutation check (tests/mutation/run.sh, docs/hardening.md): each deliberate fault of
-# tests/mutation/mutations.txt must fail its tests (about 40 s); a build that requires
+# tests/mutation/mutations.txt must fail its tests (about 50 s); a build that requires
 # everything also requires test_ros's faults to run.
 if(AIDRIVE_REQUIRE_ALL)
   set(mutation_require_all --require-all)

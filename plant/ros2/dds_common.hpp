@@ -63,6 +63,19 @@ std::string guid_text(const dds_guid_t& g);
 /// The text of a Cyclone return code (dds_strretcode).
 std::string dds_error(dds_return_t rc);
 
+/// Takes every sample waiting in reader `rd` (one at a time, on loan) and hands each valid
+/// one to `f` as a `const T&` (T: the generated type of the reader's topic).
+template <class T, class F>
+void take_each(dds_entity_t rd, F&& f) {
+  void* buf[1] = {nullptr};
+  dds_sample_info_t info[1];
+  while (dds_take(rd, buf, info, 1, 1) > 0) {
+    if (info[0].valid_data) f(*static_cast<const T*>(buf[0]));
+    dds_return_loan(rd, buf, 1);
+    buf[0] = nullptr;
+  }
+}
+
 /// A domain participant, deleted (with its readers, writers and topics) with the guard.
 class Participant {
  public:

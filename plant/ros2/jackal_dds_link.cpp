@@ -107,15 +107,9 @@ struct JackalDdsLink::Impl {
   }
 
   void take_feedback(dds_entity_t rd) {
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data)
-        accept_feedback(*static_cast<clearpath_platform_msgs_msg_dds__Feedback_*>(buf[0]));
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    take_each<clearpath_platform_msgs_msg_dds__Feedback_>(rd, [this](const auto& x) { accept_feedback(x); });
   }
+
 
   // Why a feedback sample cannot be used ("" if it can): each driver without fault, its
   // measured velocity finite and within wheel_speed_bound.
@@ -148,15 +142,9 @@ struct JackalDdsLink::Impl {
   }
 
   void take_joint_states(dds_entity_t rd) {
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data)
-        accept_joint_states(*static_cast<sensor_msgs_msg_dds__JointState_*>(buf[0]));
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    take_each<sensor_msgs_msg_dds__JointState_>(rd, [this](const auto& x) { accept_joint_states(x); });
   }
+
 
   void accept_joint_states(const sensor_msgs_msg_dds__JointState_& js) {
     sensors.joint_states(
@@ -165,14 +153,9 @@ struct JackalDdsLink::Impl {
   }
 
   void take_imu(dds_entity_t rd) {
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data) accept_imu(*static_cast<sensor_msgs_msg_dds__Imu_*>(buf[0]));
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    take_each<sensor_msgs_msg_dds__Imu_>(rd, [this](const auto& x) { accept_imu(x); });
   }
+
 
   void accept_imu(const sensor_msgs_msg_dds__Imu_& in) {
     const double values[kImuSize] = {in.angular_velocity.z, in.linear_acceleration.x,

@@ -61,45 +61,36 @@ struct Ros2RobotSide::Link {
 
   static void on_drive(dds_entity_t rd, void* arg) { static_cast<Link*>(arg)->take(rd); }
   void take(dds_entity_t rd) {
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data) {
-        const auto* d = static_cast<const clearpath_platform_msgs_msg_dds__Drive_*>(buf[0]);
-        std::lock_guard<std::mutex> lock(m);
-        mode = d->mode;
-        drivers[0] = d->drivers[0];
-        drivers[1] = d->drivers[1];
-        at = Clock::now();
-        ++received;
-      }
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    dds_io::take_each<clearpath_platform_msgs_msg_dds__Drive_>(rd, [this](const auto& d) {
+      std::lock_guard<std::mutex> lock(m);
+      mode = d.mode;
+      drivers[0] = d.drivers[0];
+      drivers[1] = d.drivers[1];
+      at = Clock::now();
+      ++received;
+    });
   }
+
 
   static void on_twist(dds_entity_t rd, void* arg) { static_cast<Link*>(arg)->take_twist(rd, false); }
   static void on_stamped(dds_entity_t rd, void* arg) {
     static_cast<Link*>(arg)->take_twist(rd, true);
   }
   void take_twist(dds_entity_t rd, bool stamped) {
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data) {
-        const auto* t =
-            stamped ? &static_cast<const geometry_msgs_msg_dds__TwistStamped_*>(buf[0])->twist
-                    : static_cast<const geometry_msgs_msg_dds__Twist_*>(buf[0]);
-        std::lock_guard<std::mutex> lock(m);
-        twist[0] = t->linear.x;
-        twist[1] = t->angular.z;
-        twist_at = Clock::now();
-        ++twists;
-      }
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    auto keep = [this](const geometry_msgs_msg_dds__Twist_& t) {
+      std::lock_guard<std::mutex> lock(m);
+      twist[0] = t.linear.x;
+      twist[1] = t.angular.z;
+      twist_at = Clock::now();
+      ++twists;
+    };
+    if (stamped)
+      dds_io::take_each<geometry_msgs_msg_dds__TwistStamped_>(
+          rd, [&](const geometry_msgs_msg_dds__TwistStamped_& s) { keep(s.twist); });
+    else
+      dds_io::take_each<geometry_msgs_msg_dds__Twist_>(rd, keep);
   }
+
 };
 
 BlockDoc Ros2RobotSide::doc() {

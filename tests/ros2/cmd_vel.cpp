@@ -8,8 +8,6 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
-#include <fstream>
-#include <sstream>
 
 #include "tests/ros2/dds_fixture.hpp"
 
@@ -34,18 +32,6 @@ std::vector<std::string> twist_run(const std::string& out, const std::string& ty
                                    "--set", "down.after=[-0.3,-0.6]"};
   for (auto& e : extra) sets.push_back(std::move(e));
   return test::aidrive_run(out, sets);
-}
-
-/// The last row of a CSV log, as numbers.
-std::vector<double> last_row(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  std::vector<double> v;
-  std::istringstream row(last);
-  for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
-  return v;
 }
 
 bool ends_with_zero_twist(const std::vector<test::TwistRecord>& r) {
@@ -73,7 +59,7 @@ void drives_the_step_through_cmd_vel(const std::string& type) {
                                                : "geometry_msgs/msg/TwistStamped "));
   // w_L = (v - omega B / 2) / r = 1.34 rad/s, w_R = 4.79 rad/s (on the box): the MCU's PID
   // holds them within 0.3 rad/s (as the wheel-speed step) 2 s after the step.
-  const auto row = last_row(dir.path() + "/run/log.csv");
+  const auto row = test::last_row(dir.path() + "/run/log.csv");
   REQUIRE(row.size() == 8);  // t, cmd [2], encoders [2], imu [3]
   CHECK(row[3] == Approx((kV - kOmega * kSeparation / 2) / kRadius).margin(0.3));
   CHECK(row[4] == Approx((kV + kOmega * kSeparation / 2) / kRadius).margin(0.3));

@@ -7,9 +7,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "jackal_ros2.h"
+#include "tests/support/sim_helpers.hpp"
 
 namespace aidrive::test {
 
@@ -90,7 +93,26 @@ std::vector<std::string> aidrive_run(const std::string& out, std::vector<std::st
       aidrive_cli(), "run", source_file(example), "--set", "plant.type=jackal_ros2",
       "--out",       out,   "--no-plot"};
   for (auto& e : extra) argv.push_back(std::move(e));
+  // The mutation check's fault (tests/mutation), given to the CLI as any user's --set.
+  std::ifstream in(source_file(example));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const Override& o : mutation_overrides(text)) {
+    argv.push_back("--set");
+    argv.push_back(o.key + "=" + o.value);
+  }
   return argv;
+}
+
+// The last row of a CSV log, as numbers.
+std::vector<double> last_row(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  std::vector<double> v;
+  std::istringstream row(last);
+  for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+  return v;
 }
 
 std::string j100_topic(const std::string& name) {
@@ -104,18 +126,12 @@ struct DriveRecorder::Impl {
 
   static void on_data(dds_entity_t rd, void* arg) {
     auto* self = static_cast<Impl*>(arg);
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data) {
-        const auto* d = static_cast<const clearpath_platform_msgs_msg_dds__Drive_*>(buf[0]);
-        std::lock_guard<std::mutex> lock(self->m);
-        self->records.push_back({d->mode, d->drivers[0], d->drivers[1]});
-      }
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    dds_io::take_each<clearpath_platform_msgs_msg_dds__Drive_>(rd, [self](const auto& d) {
+      std::lock_guard<std::mutex> lock(self->m);
+      self->records.push_back({d.mode, d.drivers[0], d.drivers[1]});
+    });
   }
+
 };
 
 DriveRecorder::DriveRecorder() : impl_(std::make_unique<Impl>()) {
@@ -158,22 +174,15 @@ struct TwistRecorder::Impl {
 
   static void on_data(dds_entity_t rd, void* arg) {
     auto* self = static_cast<Impl*>(arg);
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data) {
-        if (self->type == dds_io::TwistType::twist) {
-          self->add(*static_cast<const geometry_msgs_msg_dds__Twist_*>(buf[0]), 0.0, nullptr);
-        } else {
-          const auto* s = static_cast<const geometry_msgs_msg_dds__TwistStamped_*>(buf[0]);
-          self->add(s->twist, s->header.stamp.sec + 1e-9 * s->header.stamp.nanosec,
-                    s->header.frame_id);
-        }
-      }
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    if (self->type == dds_io::TwistType::twist)
+      dds_io::take_each<geometry_msgs_msg_dds__Twist_>(
+          rd, [self](const auto& t) { self->add(t, 0.0, nullptr); });
+    else
+      dds_io::take_each<geometry_msgs_msg_dds__TwistStamped_>(rd, [self](const auto& s) {
+        self->add(s.twist, s.header.stamp.sec + 1e-9 * s.header.stamp.nanosec, s.header.frame_id);
+      });
   }
+
 };
 
 TwistRecorder::TwistRecorder(dds_io::TwistType type) : impl_(std::make_unique<Impl>(type)) {

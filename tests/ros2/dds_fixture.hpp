@@ -36,6 +36,9 @@ std::vector<std::string> aidrive_run(
     const std::string& out, std::vector<std::string> extra = {},
     const std::string& example = "examples/hil_velocity_step.yaml");
 
+/// The last row of a CSV log (an aidrive run's log.csv), as numbers.
+std::vector<double> last_row(const std::string& path);
+
 /// The DDS topic of the J100 topic `name` in namespace j100_0000.
 std::string j100_topic(const std::string& name);
 

@@ -19,18 +19,6 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-/// The last row of a CSV log, as numbers.
-std::vector<double> last_row(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  std::vector<double> v;
-  std::istringstream row(last);
-  for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
-  return v;
-}
-
 /// The mean of column `name` of a CSV log over t >= t0.
 double mean_from(const std::string& path, const std::string& name, double t0) {
   std::ifstream in(path);
@@ -113,7 +101,7 @@ TEST_CASE(
   CHECK_THAT(run.out, Contains("rt/j100_0000/platform/motors/cmd_drive"));
   // The step [2, 3] rad/s from t = 1 s: the MCU's PID holds it within 0.3 rad/s after 2 s
   // (the plant's velocity loop settles in about 0.5 s; 0.3 rad/s is 10 % of the step).
-  const auto row = last_row(dir.path() + "/run/log.csv");
+  const auto row = test::last_row(dir.path() + "/run/log.csv");
   REQUIRE(row.size() == 8);  // t, cmd [2], encoders [2], imu [3]
   CHECK(row[3] == Approx(2.0).margin(0.3));
   CHECK(row[4] == Approx(3.0).margin(0.3));
@@ -143,7 +131,7 @@ TEST_CASE(
   INFO(run.out << run.err);
   REQUIRE(run.code == 0);
   CHECK_THAT(run.out, Contains("rt/j100_0000/platform/motors/feedback: "));
-  const auto row = last_row(dir.path() + "/run/log.csv");
+  const auto row = test::last_row(dir.path() + "/run/log.csv");
   REQUIRE(row.size() == 8);
   CHECK(row[3] == Approx(2.0).margin(0.3));  // as the joint-states run above
   CHECK(row[4] == Approx(3.0).margin(0.3));
@@ -167,7 +155,7 @@ TEST_CASE("on Ctrl-C jackal_ros2 sends the zero command then MODE_NONE and exits
 
 TEST_CASE(
     "when the robot vanishes (jackal_sim_node2 killed) jackal_ros2 stops on the sensor "
-    "timeout with the zero command then MODE_NONE and exits 1 naming the topic",
+    "timeout with the zero command then MODE_NONE and exits 1 naming the silent topic",
     "[ros2]") {
   const auto& env = test::dds_env();
   test::TempDir dir("aidrive_ros2_loss");
@@ -179,7 +167,10 @@ TEST_CASE(
   auto code = run.wait(10s);
   INFO(run.out() << run.err());
   REQUIRE(code == 1);
-  CHECK_THAT(run.err(), Contains("no rt/j100_0000/platform/joint_states for"));
+  // Both sensors fall silent: the one whose last sample is older times out first (the
+  // IMU's, at 70 Hz, when the node died between a joint-states sample and the next IMU one).
+  CHECK_THAT(run.err(), Contains("no rt/j100_0000/platform/joint_states for") ||
+                            Contains("no rt/j100_0000/sensors/imu_0/data for"));
   CHECK_THAT(run.err(), Contains("sent the zero command and MODE_NONE"));
   REQUIRE(test::wait_until([&] { return test::ends_with_zero_then_none(recorder.records()); }, 2s));
   CHECK(std::filesystem::exists(dir.path() + "/run/log.csv"));
