@@ -129,7 +129,7 @@ target_link_libraries(aidrive_ros_link PUBLIC "$<LINK_ONLY:aidrive_plant>")
 
 # --- the block library (C++20, no ROS header) ----------------------------------------
 add_library(aidrive_ros
-  register.cpp drive_command.cpp duration_histogram.cpp local_ros.cpp jackal_ros.cpp ros_drive_source.cpp
+  register.cpp drive_command.cpp local_ros.cpp jackal_ros.cpp ros_drive_source.cpp
   ros_joint_states_sink.cpp ros_imu_sink.cpp jackal_replay_bag.cpp
   ros_publish.cpp)
 target_compile_options(aidrive_ros PRIVATE ${AIDRIVE_WARNINGS})

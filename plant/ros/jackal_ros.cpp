@@ -12,7 +12,7 @@
 #include "engine/process_exit.hpp"
 #include "engine/hit_trigger.hpp"
 #include "plant/jackal_ports.hpp"
-#include "plant/ros/duration_histogram.hpp"
+#include "plant/hit_timing.hpp"
 #include "plant/ros/jackal_link.hpp"
 
 namespace aidrive {
@@ -36,9 +36,6 @@ constexpr double kReleaseDeadline = 1.0;
 // that robots like the Jackal carry (+-2000 deg/s, +-16 g); a larger reading cannot
 // come from the sensor.
 constexpr double kGyroBound = 34.9, kAccBound = 156.9;
-// Histograms: sensor age at the hits (10 us bins to 50 ms), hit -> publish (1 us to 10 ms);
-// beyond, bins 1 % wide (duration_histogram.hpp), so a slow stream reports its true p99.
-constexpr double kAgeBin = 1e-5, kAgeRange = 0.05, kComputeBin = 1e-6, kComputeRange = 0.01;
 
 // `trigger`: none (hits at their wall time) or joint_states (each message releases one).
 bool joint_states_trigger(const Params& p) {
@@ -62,23 +59,10 @@ struct JackalRos::Link {
   ros_io::JackalSample sample;
   bool finished = false;
   std::string stop_reason;
-  Clock::time_point wall_zero{}, hit_at{};
-  long hits = 0, late = 0, clamped = 0, not_finite = 0;
-  double max_lateness = 0.0;
-  ros_io::DurationHistogram age{kAgeBin, kAgeRange}, compute{kComputeBin, kComputeRange};
-  std::FILE* timing = nullptr;
-  std::vector<char> timing_buffer;
-
-  ~Link() {
-    if (timing) std::fclose(timing);
-  }
+  long clamped = 0, not_finite = 0;
+  robot_io::HitTiming timing;  // lateness, sensor ages, hit to publish, timing_log
+  explicit Link(double rate) : timing(rate) {}
 };
-
-namespace {
-double steady_seconds(Clock::time_point t) {
-  return std::chrono::duration<double>(t.time_since_epoch()).count();
-}
-}  // namespace
 
 BlockDoc JackalRos::doc(const BlockDoc* sim) {
   BlockDoc d{
@@ -183,7 +167,7 @@ JackalRos::~JackalRos() {
 }
 
 void JackalRos::start() {
-  link_ = std::make_unique<Link>();
+  link_ = std::make_unique<Link>(rate_);
   ros_io::JackalTopics topics;
   topics.ns = ns_;
   topics.joint_states = joint_states_topic_;
@@ -198,15 +182,8 @@ void JackalRos::start() {
   topics.acc_bound = acc_bound_;
   if (HitTrigger* trigger = hit_trigger(); trigger && trigger_joint_states_)
     topics.on_joint_states = [trigger] { trigger->notify(); };
-  if (!timing_log_.empty()) {
-    link_->timing = std::fopen(timing_log_.c_str(), "w");
-    if (!link_->timing)
-      throw RuntimeError(
-          fmt::format("jackal_ros '{}': cannot write timing_log '{}'", name_, timing_log_));
-    link_->timing_buffer.resize(1 << 20);  // the loop writes into it without allocating
-    std::setvbuf(link_->timing, link_->timing_buffer.data(), _IOFBF, link_->timing_buffer.size());
-    std::fprintf(link_->timing, "t,hit,joint_states_arrival,joint_states_stamp,sent,w_L,w_R\n");
-  }
+  if (!timing_log_.empty())
+    link_->timing.open_log(timing_log_, fmt::format("jackal_ros '{}'", name_));
   link_->ros = std::make_unique<ros_io::JackalLink>(topics);
   // Before t = 0: both sensors, a command subscriber, and no other command publisher.
   // A stop request (Ctrl-C) ends the wait at once: the engine then ends the run.
@@ -226,15 +203,8 @@ void JackalRos::stop(const std::string& why) {
 
 void JackalRos::output(const Context& c, std::span<Vector> y) {
   Link& L = *link_;
+  L.timing.hit(c.t);
   const auto now = Clock::now();
-  L.hit_at = now;
-  if (L.hits++ == 0)
-    L.wall_zero =
-        now - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.t));
-  const double lateness = seconds(L.wall_zero, now) - c.t;
-  L.max_lateness = std::max(L.max_lateness, lateness);
-  if (lateness > 0.5 / rate_) ++L.late;
-
   ros_io::JackalLink& ros = *L.ros;
   ros_io::JackalSample& s = L.sample;
   ros.sample(s);
@@ -256,7 +226,7 @@ void JackalRos::output(const Context& c, std::span<Vector> y) {
   if (imu_age > timeout_) stop(silence(ros.imu_topic(), imu_age, ros.imu_stats()));
   y[kEncoders] << s.wheels[0], s.wheels[1];
   y[kImu] << s.imu[0], s.imu[1], s.imu[2];
-  L.age.add(js_age);
+  L.timing.sensor_age(js_age);
 }
 
 std::string JackalRos::silence(const std::string& topic, double age,
@@ -287,12 +257,7 @@ void JackalRos::update(const Context& c, VecMap xd_next) {
   }
   publish(limits_.mode, sent_[0], sent_[1]);
   xd_next = sent_;
-  const auto sent_at = Clock::now();
-  L.compute.add(seconds(L.hit_at, sent_at));
-  if (L.timing)
-    std::fprintf(L.timing, "%.17g,%.9f,%.9f,%.9f,%.9f,%.17g,%.17g\n", c.t, steady_seconds(L.hit_at),
-                 steady_seconds(L.sample.joint_states_at), L.sample.joint_states_stamp,
-                 steady_seconds(sent_at), L.sample.wheels[0], L.sample.wheels[1]);
+  L.timing.sent(c.t, L.sample);
 }
 
 void JackalRos::finish(bool normal) {
@@ -314,10 +279,7 @@ void JackalRos::finish(bool normal) {
         "jackal_ros '{}': the ROS master did not answer within {} s while the topics were "
         "released",
         name_, kReleaseDeadline));
-  if (L.timing) {
-    std::fclose(L.timing);
-    L.timing = nullptr;
-  }
+  L.timing.close_log();
   if (!normal) {
     const std::string why = !L.stop_reason.empty() ? L.stop_reason
                             : stop_requested()     ? std::string("interrupted")
@@ -334,21 +296,16 @@ std::vector<std::string> JackalRos::report() const {
   const Link& L = *link_;
   const ros_io::JackalLink& ros = *L.ros;
   const auto js = ros.joint_states_stats(), imu = ros.imu_stats();
-  return {
+  std::vector<std::string> out = {
       fmt::format("{}: {} messages, max gap {}, {}; {}: {} messages, max gap {}, {}",
                   ros.joint_states_topic(), js.count, ms(js.max_gap), rejections(js),
                   ros.imu_topic(), imu.count, ms(imu.max_gap), rejections(imu)),
       fmt::format("{}: {} messages sent, mode {} ({} commands clamped, {} not finite and not "
                   "sent)",
                   ros.cmd_topic(), ros.sent(), ros_io::mode_name(limits_.mode), L.clamped,
-                  L.not_finite),
-      fmt::format("age of {} at the hits: p50 {}, p99 {}, max {}; hit to publish: p50 {}, p99 {}, "
-                  "max {}",
-                  ros.joint_states_topic(), ms(L.age.percentile(0.5)), ms(L.age.percentile(0.99)),
-                  ms(L.age.max()), ms(L.compute.percentile(0.5)), ms(L.compute.percentile(0.99)),
-                  ms(L.compute.max())),
-      fmt::format("timing: {} hits at {} Hz, {} later than half a period, max lateness {}", L.hits,
-                  rate_, L.late, ms(L.max_lateness))};
+                  L.not_finite)};
+  for (auto& line : L.timing.report(ros.joint_states_topic(), "publish")) out.push_back(line);
+  return out;
 }
 
 }  // namespace aidrive

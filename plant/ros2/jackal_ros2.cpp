@@ -13,6 +13,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/hit_trigger.hpp"
+#include "plant/hit_timing.hpp"
 
 namespace aidrive {
 
@@ -64,9 +65,9 @@ struct JackalRos2::Run {
   dds_io::JackalDdsSample sample;
   bool finished = false;
   std::string stop_reason;
-  Clock::time_point wall_zero{};
-  long hits = 0, late = 0, clamped = 0, not_finite = 0;
-  double max_lateness = 0.0;
+  long clamped = 0, not_finite = 0;
+  robot_io::HitTiming timing;  // lateness, sensor ages, hit to write, timing_log
+  explicit Run(double rate) : timing(rate) {}
 };
 
 BlockDoc JackalRos2::doc(const BlockDoc* sim) {
@@ -118,7 +119,9 @@ BlockDoc JackalRos2::doc(const BlockDoc* sim) {
        {"exclusive", "true",
         "refuse to run while another DDS writer (Clearpath's platform) writes cmd_drive"},
        {"trigger", "none",
-        "none | joint_states: each accepted joint-states sample releases the next hit at once"}},
+        "none | joint_states: each accepted joint-states sample releases the next hit at once"},
+       {"timing_log", "\"\"",
+        "CSV file: per hit, sensor arrival, hit and send times (steady clock, s); \"\" = none"}},
       {{"command", "2",
         "[left, right]: wheel speeds in rad/s (mode velocity) or PWM duty (mode pwm); [v, "
         "omega] in m/s, rad/s (mode twist, route cmd_vel)"}},
@@ -142,7 +145,8 @@ JackalRos2::JackalRos2(const Params& p)
       connect_timeout_(p.number("connect_timeout", 5.0)),
       stop_hold_(p.number("stop_hold", 0.1)),
       exclusive_(p.boolean("exclusive", true)),
-      trigger_joint_states_(joint_states_trigger(p)) {
+      trigger_joint_states_(joint_states_trigger(p)),
+      timing_log_(p.string("timing_log", "")) {
   read_command_route(p);
   limits_.velocity_limit = p.number("velocity_limit", 20.4);
   const std::string ns = p.string("namespace", "j100_0000");
@@ -223,7 +227,9 @@ JackalRos2::~JackalRos2() {
 }
 
 void JackalRos2::start() {
-  run_ = std::make_unique<Run>();
+  run_ = std::make_unique<Run>(rate_);
+  if (!timing_log_.empty())
+    run_->timing.open_log(timing_log_, fmt::format("jackal_ros2 '{}'", name_));
   dds_io::JackalDdsTopics t = topics_;
   if (HitTrigger* trigger = hit_trigger(); trigger && trigger_joint_states_)
     t.on_joint_states = [trigger] { trigger->notify(); };
@@ -245,13 +251,8 @@ void JackalRos2::stop(const std::string& why) {
 
 void JackalRos2::output(const Context& c, std::span<Vector> y) {
   Run& R = *run_;
+  R.timing.hit(c.t);
   const auto now = Clock::now();
-  if (R.hits++ == 0)
-    R.wall_zero =
-        now - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.t));
-  const double lateness = seconds(R.wall_zero, now) - c.t;
-  R.max_lateness = std::max(R.max_lateness, lateness);
-  if (lateness > 0.5 / rate_) ++R.late;
 
   dds_io::JackalDdsLink& dds = *R.dds;
   dds_io::JackalDdsSample& s = R.sample;
@@ -264,6 +265,7 @@ void JackalRos2::output(const Context& c, std::span<Vector> y) {
   if (imu_age > timeout_) stop(silence(dds.imu_topic(), imu_age, dds.imu_stats()));
   y[kEncoders] << s.wheels[0], s.wheels[1];
   y[kImu] << s.imu[0], s.imu[1], s.imu[2];
+  R.timing.sensor_age(js_age);
 }
 
 std::string JackalRos2::silence(const std::string& topic, double age,
@@ -293,6 +295,7 @@ void JackalRos2::update(const Context& c, VecMap xd_next) {
   }
   send(limits_.mode, sent_[0], sent_[1]);
   xd_next = sent_;
+  R.timing.sent(c.t, R.sample);
 }
 
 void JackalRos2::finish(bool normal) {
@@ -307,6 +310,7 @@ void JackalRos2::finish(bool normal) {
     R.dds->close();
   }
   sent_.setZero();
+  R.timing.close_log();
   if (!normal) {
     const std::string why = !R.stop_reason.empty() ? R.stop_reason
                             : stop_requested()     ? std::string("interrupted")
@@ -324,7 +328,7 @@ std::vector<std::string> JackalRos2::report() const {
   const Run& R = *run_;
   const dds_io::JackalDdsLink& dds = *R.dds;
   const auto js = dds.joint_states_stats(), imu = dds.imu_stats();
-  return {
+  std::vector<std::string> out = {
       fmt::format("DDS domain {}: {}: {} samples, max gap {:.3f} ms, {}; {}: {} samples, max gap "
                   "{:.3f} ms, {}",
                   topics_.domain, dds.joint_states_topic(), js.count, js.max_gap * 1e3,
@@ -335,9 +339,9 @@ std::vector<std::string> JackalRos2::report() const {
                   topics_.route == dds_io::Route::cmd_vel
                       ? std::string(dds_io::twist_message(topics_.twist_type))
                       : "mode " + std::string(robot_io::mode_name(limits_.mode)),
-                  R.clamped, R.not_finite),
-      fmt::format("timing: {} hits at {} Hz, {} later than half a period, max lateness {:.3f} ms",
-                  R.hits, rate_, R.late, R.max_lateness * 1e3)};
+                  R.clamped, R.not_finite)};
+  for (auto& line : R.timing.report(dds.joint_states_topic(), "write")) out.push_back(line);
+  return out;
 }
 
 }  // namespace aidrive

@@ -18,7 +18,9 @@
 // endpoint that cannot match because of its QoS stop the run (RuntimeError); on every
 // stop finish() sends the zero command for `stop_hold` and then MODE_NONE (cmd_vel: one
 // more zero Twist), then deletes the participant. start() waits up to `connect_timeout` for both sensors and a matched
-// cmd_drive reader, and returns at once on a stop request (Ctrl-C).
+// cmd_drive reader, and returns at once on a stop request (Ctrl-C). With `timing_log`,
+// a CSV row per hit records when the newest joint states arrived, when the hit ran and
+// when its command was written (steady clock, s), as jackal_ros's (plant/hit_timing.hpp).
 // Discrete state: the command last sent [left, right] (what the motors hold).
 #pragma once
 
@@ -68,6 +70,7 @@ class JackalRos2 : public Block {
   double twist_limits_[2] = {0, 0};  ///< route cmd_vel: |v| m/s, |omega| rad/s
   double rate_, timeout_, connect_timeout_, stop_hold_;
   bool exclusive_, trigger_joint_states_;
+  std::string timing_log_;
   dds_io::JackalDdsTopics topics_;
   std::unique_ptr<Run> run_;
   Vector sent_ = Vector::Zero(2);

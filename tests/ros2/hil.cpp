@@ -94,11 +94,30 @@ TEST_CASE(
   test::TempDir dir("aidrive_ros2_hil");
   test::DriveRecorder recorder;
   test::ChildProcess node({test::jackal_sim_node2()}, dir.path() + "/node", env);
-  auto run = test::run_program(test::aidrive_run(dir.path() + "/run", {"--set", "time.duration=3"}),
-                               30s, env);
+  const std::string timing = dir.path() + "/timing.csv";
+  auto run = test::run_program(
+      test::aidrive_run(dir.path() + "/run",
+                        {"--set", "time.duration=3", "--set", "plant.timing_log=" + timing}),
+      30s, env);
   INFO(run.out << run.err);
   REQUIRE(run.code == 0);
   CHECK_THAT(run.out, Contains("rt/j100_0000/platform/motors/cmd_drive"));
+  // The timing log: a row per hit (3 s at 500 Hz), each hit after the joint states it
+  // used arrived and before its command was written; the wheels it read.
+  std::ifstream log(timing);
+  std::string line;
+  std::getline(log, line);
+  CHECK(line == "t,hit,joint_states_arrival,joint_states_stamp,sent,w_L,w_R");
+  int rows = 0, ordered = 0;
+  for (; std::getline(log, line); ++rows) {
+    std::vector<double> v;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    ordered += v.size() == 7 && v[2] <= v[1] && v[1] <= v[4] && v[3] > 0;
+  }
+  CHECK(rows >= 1500);
+  CHECK(ordered == rows);
+  CHECK_THAT(run.out, Contains("age of rt/j100_0000/platform/joint_states at the hits"));
   // The step [2, 3] rad/s from t = 1 s: the MCU's PID holds it within 0.3 rad/s after 2 s
   // (the plant's velocity loop settles in about 0.5 s; 0.3 rad/s is 10 % of the step).
   const auto row = test::last_row(dir.path() + "/run/log.csv");

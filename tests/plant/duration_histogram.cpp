@@ -1,11 +1,11 @@
-// The latency histograms of the ROS blocks' reports.
-#include "plant/ros/duration_histogram.hpp"
+// The latency histograms of the robot blocks' reports (jackal_ros, jackal_ros2).
+#include "plant/duration_histogram.hpp"
 
 #include <catch2/catch.hpp>
 
-using aidrive::ros_io::DurationHistogram;
+using aidrive::robot_io::DurationHistogram;
 
-TEST_CASE("a duration histogram reports the true percentiles beyond its fine range", "[ros]") {
+TEST_CASE("a duration histogram reports the true percentiles beyond its fine range", "[plant]") {
   DurationHistogram h(1e-5, 0.05);  // jackal_ros' sensor ages: 10 us bins to 50 ms
   // A 1 Hz stream sampled at 500 Hz: ages spread evenly over [0, 1) s.
   for (int i = 0; i < 5000; ++i) h.add((i % 500) / 500.0);
@@ -16,7 +16,7 @@ TEST_CASE("a duration histogram reports the true percentiles beyond its fine ran
   CHECK(h.percentile(1.0) == 0.998);                         // never above the maximum
 }
 
-TEST_CASE("a duration histogram keeps 10 us resolution in its fine range", "[ros]") {
+TEST_CASE("a duration histogram keeps 10 us resolution in its fine range", "[plant]") {
   DurationHistogram h(1e-5, 0.05);
   for (int i = 0; i < 100; ++i) h.add(0.001234);
   h.add(3600.0);  // one hour: far beyond, still counted

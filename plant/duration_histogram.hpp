@@ -4,7 +4,7 @@
 
 #include <vector>
 
-namespace aidrive::ros_io {
+namespace aidrive::robot_io {
 
 class DurationHistogram {
  public:
@@ -30,4 +30,4 @@ class DurationHistogram {
   double max_ = 0.0;
 };
 
-}  // namespace aidrive::ros_io
+}  // namespace aidrive::robot_io

@@ -1,9 +1,9 @@
-#include "plant/ros/duration_histogram.hpp"
+#include "plant/duration_histogram.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace aidrive::ros_io {
+namespace aidrive::robot_io {
 
 namespace {
 constexpr double kGrowth = 1.01;  // each bin beyond the range is 1 % wider than the last edge
@@ -50,4 +50,4 @@ double DurationHistogram::percentile(double q) const {
   return max_;
 }
 
-}  // namespace aidrive::ros_io
+}  // namespace aidrive::robot_io
