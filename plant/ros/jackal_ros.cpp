@@ -13,6 +13,7 @@
 #include "engine/hit_trigger.hpp"
 #include "plant/jackal_ports.hpp"
 #include "plant/hit_timing.hpp"
+#include "plant/robot_block.hpp"
 #include "plant/ros/jackal_link.hpp"
 
 namespace aidrive {
@@ -36,14 +37,6 @@ constexpr double kReleaseDeadline = 1.0;
 // that robots like the Jackal carry (+-2000 deg/s, +-16 g); a larger reading cannot
 // come from the sensor.
 constexpr double kGyroBound = 34.9, kAccBound = 156.9;
-
-// `trigger`: none (hits at their wall time) or joint_states (each message releases one).
-bool joint_states_trigger(const Params& p) {
-  const std::string t = p.string("trigger", "none");
-  if (t != "none" && t != "joint_states")
-    p.fail("trigger", "expected none or joint_states, got '" + t + "'");
-  return t == "joint_states";
-}
 
 std::string ms(double s) {
   return fmt::format("{:.3f} ms", s * 1e3);
@@ -100,14 +93,7 @@ BlockDoc JackalRos::doc(const BlockDoc* sim) {
         "[left, right]: wheel speeds in rad/s (mode velocity) or PWM duty (mode pwm)"}},
       {jackal_ports::encoders("the latest /joint_states"),
        jackal_ports::imu("the latest /imu/data")}};
-  if (sim) {
-    for (const auto& p : sim->params) {
-      const bool own = std::any_of(d.params.begin(), d.params.end(),
-                                   [&](const ParamDoc& q) { return q.name == p.name; });
-      if (!own)
-        d.params.push_back({p.name, "-", "(simulation only; ignored by jackal_ros) " + p.doc});
-    }
-  }
+  robot_io::add_ignored_sim_params(d, sim, "jackal_ros");
   return d;
 }
 
@@ -119,7 +105,7 @@ JackalRos::JackalRos(const Params& p)
       master_timeout_(p.number("master_timeout", 1.0)),
       stop_hold_(p.number("stop_hold", 0.1)),
       exclusive_(p.boolean("exclusive", true)),
-      trigger_joint_states_(joint_states_trigger(p)),
+      trigger_joint_states_(robot_io::joint_states_trigger(p)),
       ns_(p.string("namespace", "")),
       joint_states_topic_(p.string("joint_states_topic", "joint_states")),
       imu_topic_(p.string("imu_topic", "imu/data")),
@@ -222,20 +208,13 @@ void JackalRos::output(const Context& c, std::span<Vector> y) {
     stop(fmt::format("the ROS master at {} has not answered for {:.3f} s", ros_io::master_uri(),
                      master_silent));
   const double js_age = seconds(s.joint_states_at, now), imu_age = seconds(s.imu_at, now);
-  if (js_age > timeout_) stop(silence(ros.joint_states_topic(), js_age, ros.joint_states_stats()));
-  if (imu_age > timeout_) stop(silence(ros.imu_topic(), imu_age, ros.imu_stats()));
+  if (js_age > timeout_)
+    stop(robot_io::silence(ros.joint_states_topic(), js_age, timeout_, ros.joint_states_stats()));
+  if (imu_age > timeout_)
+    stop(robot_io::silence(ros.imu_topic(), imu_age, timeout_, ros.imu_stats()));
   y[kEncoders] << s.wheels[0], s.wheels[1];
   y[kImu] << s.imu[0], s.imu[1], s.imu[2];
   L.timing.sensor_age(js_age);
-}
-
-std::string JackalRos::silence(const std::string& topic, double age,
-                               const ros_io::StreamStats& stats) const {
-  if (stats.rejected_since_accepted == 0)
-    return fmt::format("no {} for {:.3f} s (timeout {} s)", topic, age, timeout_);
-  return fmt::format("no valid {} for {:.3f} s (timeout {} s): {} arrived and were rejected ({})",
-                     topic, age, timeout_, stats.rejected_since_accepted,
-                     stats.first_since_accepted);
 }
 
 void JackalRos::publish(DriveMode mode, double left, double right) {
@@ -281,9 +260,7 @@ void JackalRos::finish(bool normal) {
         name_, kReleaseDeadline));
   L.timing.close_log();
   if (!normal) {
-    const std::string why = !L.stop_reason.empty() ? L.stop_reason
-                            : stop_requested()     ? std::string("interrupted")
-                                                   : std::string("the run ended with an error");
+    const std::string why = robot_io::stop_cause(L.stop_reason, stop_requested());
     std::fprintf(stderr, "jackal_ros '%s': stopped (%s); %s\n", name_.c_str(), why.c_str(),
                  can_send ? "sent the zero command and MODE_NONE"
                  : L.ros  ? "could NOT send the zero command: the ROS node was already shut down"

@@ -55,8 +55,6 @@ class JackalRos : public Block {
   struct Link;  // the ROS side (subscribers, publisher, threads)
 
   [[noreturn]] void stop(const std::string& why);
-  /// The stop message for a sensor silent for `age` s (and why, if messages arrived).
-  std::string silence(const std::string& topic, double age, const ros_io::StreamStats& stats) const;
   void publish(ros_io::DriveMode mode, double left, double right);
 
   std::string name_;

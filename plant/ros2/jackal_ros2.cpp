@@ -14,6 +14,7 @@
 #include "engine/errors.hpp"
 #include "engine/hit_trigger.hpp"
 #include "plant/hit_timing.hpp"
+#include "plant/robot_block.hpp"
 
 namespace aidrive {
 
@@ -41,13 +42,6 @@ std::vector<std::string> split_names(const std::string& s) {
   std::vector<std::string> out;
   for (std::string w; in >> w;) out.push_back(w);
   return out;
-}
-
-bool joint_states_trigger(const Params& p) {
-  const std::string t = p.string("trigger", "none");
-  if (t != "none" && t != "joint_states")
-    p.fail("trigger", "expected none or joint_states, got '" + t + "'");
-  return t == "joint_states";
 }
 
 // The DDS topic of parameter `param` (default `fallback`) in the block's namespace.
@@ -127,14 +121,7 @@ BlockDoc JackalRos2::doc(const BlockDoc* sim) {
         "omega] in m/s, rad/s (mode twist, route cmd_vel)"}},
       {jackal_ports::encoders("the latest platform/joint_states"),
        jackal_ports::imu("the latest IMU sample")}};
-  if (sim) {
-    for (const auto& p : sim->params) {
-      const bool own = std::any_of(d.params.begin(), d.params.end(),
-                                   [&](const ParamDoc& q) { return q.name == p.name; });
-      if (!own)
-        d.params.push_back({p.name, "-", "(simulation only; ignored by jackal_ros2) " + p.doc});
-    }
-  }
+  robot_io::add_ignored_sim_params(d, sim, "jackal_ros2");
   return d;
 }
 
@@ -145,7 +132,7 @@ JackalRos2::JackalRos2(const Params& p)
       connect_timeout_(p.number("connect_timeout", 5.0)),
       stop_hold_(p.number("stop_hold", 0.1)),
       exclusive_(p.boolean("exclusive", true)),
-      trigger_joint_states_(joint_states_trigger(p)),
+      trigger_joint_states_(robot_io::joint_states_trigger(p)),
       timing_log_(p.string("timing_log", "")) {
   read_command_route(p);
   limits_.velocity_limit = p.number("velocity_limit", 20.4);
@@ -261,20 +248,13 @@ void JackalRos2::output(const Context& c, std::span<Vector> y) {
   if (exclusive_ && s.intruder)
     stop(dds_io::intruder_refusal(topics_.route, dds.cmd_topic(), dds.intruder()));
   const double js_age = seconds(s.joint_states_at, now), imu_age = seconds(s.imu_at, now);
-  if (js_age > timeout_) stop(silence(dds.joint_states_topic(), js_age, dds.joint_states_stats()));
-  if (imu_age > timeout_) stop(silence(dds.imu_topic(), imu_age, dds.imu_stats()));
+  if (js_age > timeout_)
+    stop(robot_io::silence(dds.joint_states_topic(), js_age, timeout_, dds.joint_states_stats()));
+  if (imu_age > timeout_)
+    stop(robot_io::silence(dds.imu_topic(), imu_age, timeout_, dds.imu_stats()));
   y[kEncoders] << s.wheels[0], s.wheels[1];
   y[kImu] << s.imu[0], s.imu[1], s.imu[2];
   R.timing.sensor_age(js_age);
-}
-
-std::string JackalRos2::silence(const std::string& topic, double age,
-                                const robot_io::StreamStats& stats) const {
-  if (stats.rejected_since_accepted == 0)
-    return fmt::format("no {} for {:.3f} s (timeout {} s)", topic, age, timeout_);
-  return fmt::format("no valid {} for {:.3f} s (timeout {} s): {} arrived and were rejected ({})",
-                     topic, age, timeout_, stats.rejected_since_accepted,
-                     stats.first_since_accepted);
 }
 
 void JackalRos2::update(const Context& c, VecMap xd_next) {
@@ -312,9 +292,7 @@ void JackalRos2::finish(bool normal) {
   sent_.setZero();
   R.timing.close_log();
   if (!normal) {
-    const std::string why = !R.stop_reason.empty() ? R.stop_reason
-                            : stop_requested()     ? std::string("interrupted")
-                                                   : std::string("the run ended with an error");
+    const std::string why = robot_io::stop_cause(R.stop_reason, stop_requested());
     const char* sent = topics_.route == dds_io::Route::cmd_vel
                            ? "sent the zero body velocity (zero Twist) on cmd_vel"
                            : "sent the zero command and MODE_NONE";

@@ -59,8 +59,6 @@ class JackalRos2 : public Block {
   struct Run;  // the link and what the block counts during a run
 
   [[noreturn]] void stop(const std::string& why);
-  std::string silence(const std::string& topic, double age,
-                      const robot_io::StreamStats& stats) const;
   void read_command_route(const Params& p);
   /// Writes the limited command: a Drive on cmd_drive, a Twist on cmd_vel.
   void send(DriveMode mode, double a, double b);
