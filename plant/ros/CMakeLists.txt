@@ -123,10 +123,13 @@ target_include_directories(aidrive_ros_link SYSTEM PRIVATE ${AIDRIVE_MSG_INCLUDE
                            ${AIDRIVE_ROSBAG_INCLUDES} ${std_msgs_INCLUDE_DIRS})
 target_link_libraries(aidrive_ros_link PUBLIC fmt::fmt ${roscpp_LIBRARIES}
                       ${sensor_msgs_LIBRARIES} ${AIDRIVE_ROSBAG_LIBRARIES} ${std_msgs_LIBRARIES})
+# The ROS-free parts it uses (plant/sensor_latch.*, sensor_checks.*), linked without
+# aidrive_plant's C++20 usage requirements.
+target_link_libraries(aidrive_ros_link PUBLIC "$<LINK_ONLY:aidrive_plant>")
 
 # --- the block library (C++20, no ROS header) ----------------------------------------
 add_library(aidrive_ros
-  register.cpp drive_command.cpp duration_histogram.cpp local_ros.cpp jackal_ros.cpp ros_drive_source.cpp
+  register.cpp drive_command.cpp local_ros.cpp jackal_ros.cpp ros_drive_source.cpp
   ros_joint_states_sink.cpp ros_imu_sink.cpp jackal_replay_bag.cpp
   ros_publish.cpp)
 target_compile_options(aidrive_ros PRIVATE ${AIDRIVE_WARNINGS})

@@ -20,11 +20,13 @@ namespace {
 
 using robot_io::kImuSize;
 using robot_io::kSides;
-using robot_io::Stream;
 
 // Keep last 5 on every endpoint (the J100's cmd_drive and IMU QoS; joint states are
 // read as the newest only anyway).
 constexpr int kDepth = 5;
+// cmd_vel: reliable, keep last 10, as a ROS 2 publisher's default QoS (a reliable writer
+// matches a reliable or a best-effort reader).
+constexpr int kTwistDepth = 10;
 // s between two looks at discovery and the QoS statuses.
 constexpr double kWatchPeriod = 0.02;
 
@@ -34,33 +36,39 @@ double stamp_seconds(const builtin_interfaces_msg_dds__Time_& t) {
 
 }  // namespace
 
-std::string intruder_refusal(const std::string& topic, const std::string& writer) {
+std::string intruder_refusal(Route route, const std::string& topic, const std::string& writer) {
+  if (route == Route::cmd_vel)
+    return fmt::format(
+        "{0} is also written by {1}: two body-velocity sources would interleave on the same "
+        "twist_mux input; stop that writer first, or set exclusive: false if it is not a "
+        "command source",
+        topic, writer);
   return fmt::format(
       "{0} is also written by {1}: two command sources would interleave on the motors. On a "
       "J100 this is Clearpath's platform (its ros2_control_node writes cmd_drive at 50 Hz): "
-      "stop it first (docs/hardware-ros2.md, \"Stop the platform's cmd_drive writer\"), or set "
-      "exclusive: false if that writer is not a command source",
+      "stop it first (docs/hardware-ros2.md, \"Stop the platform's cmd_drive writer\"), or use "
+      "route: cmd_vel (through twist_mux, with the platform running), or set exclusive: false "
+      "if that writer is not a command source",
       topic, writer);
 }
 
 struct JackalDdsLink::Impl {
   JackalDdsTopics topics;
   std::string who;
-  robot_io::WheelJoints joints;
+  robot_io::SensorLatch sensors;
   Participant participant;
   dds_entity_t js_reader = 0, imu_reader = 0, cmd_writer = 0, publications = 0, participants = 0;
   dds_guid_t own_writer{};
-  clearpath_platform_msgs_msg_dds__Drive_ msg{};  // the sending thread only
+  clearpath_platform_msgs_msg_dds__Drive_ msg{};  // the sending thread only, as these two
+  geometry_msgs_msg_dds__Twist_ twist{};
+  geometry_msgs_msg_dds__TwistStamped_ stamped{};
   long sent = 0;
   bool closed = false;
   std::thread watch;
   std::atomic<bool> running{true};
 
   mutable std::mutex m;  // guards the fields below
-  std::condition_variable changed, wake;
-  double wheels[kSides] = {0.0, 0.0}, imu[kImuSize] = {0.0, 0.0, 0.0};
-  double joint_states_stamp = 0.0;
-  Stream joint_states, imu_data;
+  std::condition_variable wake;
   std::map<dds_instance_handle_t, std::string> other_writers;  // on the command topic
   std::string qos_problem;
   int matched = 0;
@@ -69,8 +77,11 @@ struct JackalDdsLink::Impl {
   Impl(const JackalDdsTopics& t, const std::string& w)
       : topics(t),
         who(w),
-        joints(t.left_joints, t.right_joints, t.wheel_speed_bound),
-        participant(t.domain, w) {}
+        sensors({t.left_joints, t.right_joints, t.wheel_speed_bound, t.gyro_bound, t.acc_bound,
+                 t.on_joint_states}),
+        participant(t.domain, w) {
+    stamped.header.frame_id = const_cast<char*>("base_link");  // the J100's base frame
+  }
 
   dds_entity_t reader(const dds_topic_descriptor_t* desc, const std::string& name, Reliability r,
                       void (*on_data)(dds_entity_t, void*)) {
@@ -96,15 +107,9 @@ struct JackalDdsLink::Impl {
   }
 
   void take_feedback(dds_entity_t rd) {
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data)
-        accept_feedback(*static_cast<clearpath_platform_msgs_msg_dds__Feedback_*>(buf[0]));
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    take_each<clearpath_platform_msgs_msg_dds__Feedback_>(rd, [this](const auto& x) { accept_feedback(x); });
   }
+
 
   // Why a feedback sample cannot be used ("" if it can): each driver without fault, its
   // measured velocity finite and within wheel_speed_bound.
@@ -130,75 +135,32 @@ struct JackalDdsLink::Impl {
   }
 
   void accept_feedback(const clearpath_platform_msgs_msg_dds__Feedback_& f) {
-    const auto now = Clock::now();
     std::string field;
     std::string why = check_feedback(f, field);
-    std::lock_guard<std::mutex> lock(m);
-    if (!why.empty()) {
-      joint_states.rejected(field, std::move(why));
-      return;
-    }
-    for (int s = 0; s < kSides; ++s) wheels[s] = f.drivers[s].measured_velocity;
-    joint_states_stamp = stamp_seconds(f.header.stamp);
-    joint_states.arrived(now);
-    changed.notify_all();
-    if (topics.on_joint_states) topics.on_joint_states();
+    const double w[kSides] = {f.drivers[0].measured_velocity, f.drivers[1].measured_velocity};
+    sensors.wheel_speeds(w, stamp_seconds(f.header.stamp), field, std::move(why));
   }
 
   void take_joint_states(dds_entity_t rd) {
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data)
-        accept_joint_states(*static_cast<sensor_msgs_msg_dds__JointState_*>(buf[0]));
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    take_each<sensor_msgs_msg_dds__JointState_>(rd, [this](const auto& x) { accept_joint_states(x); });
   }
 
+
   void accept_joint_states(const sensor_msgs_msg_dds__JointState_& js) {
-    const auto now = Clock::now();
-    double sides[kSides] = {0.0, 0.0};
-    std::string field;
-    std::string why = joints.check(
+    sensors.joint_states(
         js.name._length, [&](std::size_t i) -> std::string_view { return js.name._buffer[i]; },
-        js.velocity._length, js.velocity._buffer, sides, field);
-    std::lock_guard<std::mutex> lock(m);
-    if (!why.empty()) {
-      joint_states.rejected(field, std::move(why));
-      return;
-    }
-    std::copy(sides, sides + kSides, wheels);
-    joint_states_stamp = stamp_seconds(js.header.stamp);
-    joint_states.arrived(now);
-    changed.notify_all();
-    if (topics.on_joint_states) topics.on_joint_states();
+        js.velocity._length, js.velocity._buffer, stamp_seconds(js.header.stamp));
   }
 
   void take_imu(dds_entity_t rd) {
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data) accept_imu(*static_cast<sensor_msgs_msg_dds__Imu_*>(buf[0]));
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    take_each<sensor_msgs_msg_dds__Imu_>(rd, [this](const auto& x) { accept_imu(x); });
   }
 
+
   void accept_imu(const sensor_msgs_msg_dds__Imu_& in) {
-    const auto now = Clock::now();
     const double values[kImuSize] = {in.angular_velocity.z, in.linear_acceleration.x,
                                      in.linear_acceleration.y};
-    std::string field;
-    std::string why = robot_io::check_imu(values, topics.gyro_bound, topics.acc_bound, field);
-    std::lock_guard<std::mutex> lock(m);
-    if (!why.empty()) {
-      imu_data.rejected(field, std::move(why));
-      return;
-    }
-    std::copy(values, values + kImuSize, imu);
-    imu_data.arrived(now);
-    changed.notify_all();
+    sensors.imu(values);
   }
 
   // The name a participant gives itself (ROS 2 and Cyclone set the entity name), or "".
@@ -265,10 +227,12 @@ struct JackalDdsLink::Impl {
     if (problem.empty() && dds_get_offered_incompatible_qos_status(cmd_writer, &o) == 0 &&
         o.total_count > 0)
       problem = fmt::format(
-          "the best-effort writer of {} found {} reader(s) it cannot match: incompatible {} "
-          "(the J100's motor driver reads cmd_drive best effort; a reliable reader does not)",
-          topics.cmd, o.total_count,
-          policy_name(static_cast<dds_qos_policy_id_t>(o.last_policy_id)));
+          "the {} writer of {} found {} reader(s) it cannot match: incompatible {} ({})",
+          topics.route == Route::cmd_vel ? "reliable" : "best-effort", topics.cmd, o.total_count,
+          policy_name(static_cast<dds_qos_policy_id_t>(o.last_policy_id)),
+          topics.route == Route::cmd_vel
+              ? "twist_mux reads cmd_vel volatile with ROS 2's default QoS"
+              : "the J100's motor driver reads cmd_drive best effort; a reliable reader does not");
     dds_publication_matched_status_t pm{};
     dds_get_publication_matched_status(cmd_writer, &pm);
     std::lock_guard<std::mutex> lock(m);
@@ -284,7 +248,7 @@ struct JackalDdsLink::Impl {
       watch_qos();
       lock.lock();
       ++watch_passes;
-      changed.notify_all();
+      sensors.notify();
       wake.wait_for(lock, std::chrono::duration<double>(kWatchPeriod),
                     [&] { return !running.load(); });
     }
@@ -306,8 +270,15 @@ JackalDdsLink::JackalDdsLink(const JackalDdsTopics& t, const std::string& who)
                            t.joint_states_qos, &Impl::on_joint_states);
   }
   I.imu_reader = I.reader(&sensor_msgs_msg_dds__Imu__desc, t.imu, t.imu_qos, &Impl::on_imu);
-  const dds_entity_t cmd = make_topic(p, &clearpath_platform_msgs_msg_dds__Drive__desc, t.cmd, who);
-  dds_qos_t* q = ros2_qos(Reliability::best_effort, kDepth);  // as the J100's cmd_drive
+  const bool twist = t.route == Route::cmd_vel;
+  const dds_topic_descriptor_t* desc = !twist ? &clearpath_platform_msgs_msg_dds__Drive__desc
+                                       : t.twist_type == TwistType::twist
+                                           ? &geometry_msgs_msg_dds__Twist__desc
+                                           : &geometry_msgs_msg_dds__TwistStamped__desc;
+  const dds_entity_t cmd = make_topic(p, desc, t.cmd, who);
+  // cmd_drive as the J100's own writer; cmd_vel as a ROS 2 publisher's default.
+  dds_qos_t* q = twist ? ros2_qos(Reliability::reliable, kTwistDepth)
+                       : ros2_qos(Reliability::best_effort, kDepth);
   I.cmd_writer = dds_create_writer(p, cmd, q, nullptr);
   dds_delete_qos(q);
   if (I.cmd_writer < 0)
@@ -337,48 +308,50 @@ std::string JackalDdsLink::wait_connected(double timeout, bool exclusive,
     if (interrupted && interrupted()) return "interrupted while waiting to connect";
     if (!I.qos_problem.empty()) return I.qos_problem;
     if (exclusive && !I.other_writers.empty())
-      return intruder_refusal(I.topics.cmd, I.other_writers.begin()->second);
-    const bool ready =
-        I.joint_states.stats.count > 0 && I.imu_data.stats.count > 0 && I.matched > 0;
+      return intruder_refusal(I.topics.route, I.topics.cmd, I.other_writers.begin()->second);
+    const bool ready = I.sensors.both_arrived() && I.matched > 0;
     // Connected, and discovery looked at once more since: a writer found together with
     // the robot's endpoints is not missed.
     if (ready && !ready_pass) ready_pass = I.watch_passes;
     if (ready && I.watch_passes > *ready_pass + 1) return {};
     if (Clock::now() >= deadline) {
       std::vector<std::string> missing;
-      auto sensor = [&](dds_entity_t rd, const std::string& topic, const Stream& s) {
-        if (s.stats.count > 0) return;
+      auto sensor = [&](dds_entity_t rd, const std::string& topic, const StreamStats& s) {
+        if (s.count > 0) return;
         dds_subscription_matched_status_t sm{};
         dds_get_subscription_matched_status(rd, &sm);
         std::string line = fmt::format("no {} sample ({} writers matched, {} samples rejected",
-                                       topic, sm.current_count, s.stats.rejected);
-        if (!s.stats.first_rejection.empty()) line += ": " + s.stats.first_rejection;
+                                       topic, sm.current_count, s.rejected);
+        if (!s.first_rejection.empty()) line += ": " + s.first_rejection;
         missing.push_back(line + ")");
       };
-      sensor(I.js_reader, I.topics.joint_states, I.joint_states);
-      sensor(I.imu_reader, I.topics.imu, I.imu_data);
+      sensor(I.js_reader, I.topics.joint_states, I.sensors.joint_states_stats());
+      sensor(I.imu_reader, I.topics.imu, I.sensors.imu_stats());
       if (I.matched == 0)
         missing.push_back(fmt::format(
-            "no reader of {} matched (is the robot's platform or jackal_sim_node2 running?)",
-            I.topics.cmd));
+            "no reader of {} matched (is the robot's platform or jackal_sim_node2 running?{})",
+            I.topics.cmd,
+            I.topics.route == Route::cmd_vel
+                ? fmt::format(" twist_mux reads {} here: Twist on Humble, TwistStamped on Jazzy "
+                              "(cmd_vel_type)",
+                              twist_message(I.topics.twist_type))
+                : ""));
       if (missing.empty()) missing.push_back("discovery did not settle");
       return fmt::format(
           "not connected after connect_timeout = {} s (DDS domain {}; the namespace, the domain "
           "and the network interface must be the robot's): {}",
           timeout, I.topics.domain, fmt::join(missing, "; "));
     }
-    I.changed.wait_for(lock, std::chrono::milliseconds(10));
+    lock.unlock();
+    I.sensors.wait_for(std::chrono::milliseconds(10));
+    lock.lock();
   }
 }
 
 void JackalDdsLink::sample(JackalDdsSample& s) const {
   const Impl& I = *impl_;
+  I.sensors.sample(s);
   std::lock_guard<std::mutex> lock(I.m);
-  std::copy(I.wheels, I.wheels + kSides, s.wheels);
-  std::copy(I.imu, I.imu + kImuSize, s.imu);
-  s.joint_states_at = I.joint_states.last;
-  s.joint_states_stamp = I.joint_states_stamp;
-  s.imu_at = I.imu_data.last;
   s.intruder = !I.other_writers.empty();
   s.qos_problem = !I.qos_problem.empty();
 }
@@ -402,6 +375,23 @@ void JackalDdsLink::send(DriveMode mode, double left, double right) {
   if (dds_write(I.cmd_writer, &I.msg) == 0) ++I.sent;
 }
 
+void JackalDdsLink::send_twist(double v, double omega) {
+  Impl& I = *impl_;
+  if (I.closed) return;
+  geometry_msgs_msg_dds__Twist_& tw =
+      I.topics.twist_type == TwistType::twist ? I.twist : I.stamped.twist;
+  tw.linear.x = v;
+  tw.angular.z = omega;
+  dds_return_t rc;
+  if (I.topics.twist_type == TwistType::twist) {
+    rc = dds_write(I.cmd_writer, &I.twist);
+  } else {
+    wall_stamp(I.stamped.header.stamp.sec, I.stamped.header.stamp.nanosec);
+    rc = dds_write(I.cmd_writer, &I.stamped);
+  }
+  if (rc == 0) ++I.sent;
+}
+
 void JackalDdsLink::close() {
   Impl& I = *impl_;
   if (I.closed) return;
@@ -420,13 +410,11 @@ bool JackalDdsLink::open() const {
 }
 
 StreamStats JackalDdsLink::joint_states_stats() const {
-  std::lock_guard<std::mutex> lock(impl_->m);
-  return impl_->joint_states.stats;
+  return impl_->sensors.joint_states_stats();
 }
 
 StreamStats JackalDdsLink::imu_stats() const {
-  std::lock_guard<std::mutex> lock(impl_->m);
-  return impl_->imu_data.stats;
+  return impl_->sensors.imu_stats();
 }
 
 long JackalDdsLink::sent() const {

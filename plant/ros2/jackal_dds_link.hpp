@@ -1,8 +1,8 @@
 // The DDS side of jackal_ros2: readers of the Jackal's joint states and IMU, the
 // cmd_drive writer, and a thread that watches discovery (another writer on cmd_drive)
 // and the QoS statuses (a reader or writer that cannot match because of its QoS).
-// Cyclone DDS's C API; samples are taken in Cyclone's listener threads and checked
-// with plant/sensor_checks.hpp, as jackal_ros does.
+// Cyclone DDS's C API; samples are taken in Cyclone's listener threads, checked and kept
+// by plant/sensor_latch.hpp (as jackal_ros's are).
 #pragma once
 
 #include <functional>
@@ -13,7 +13,7 @@
 
 #include "plant/drive_mode.hpp"
 #include "plant/ros2/dds_common.hpp"
-#include "plant/sensor_checks.hpp"
+#include "plant/sensor_latch.hpp"
 
 namespace aidrive::dds_io {
 
@@ -23,8 +23,10 @@ using robot_io::StreamStats;
 
 struct JackalDdsTopics {
   int domain = 0;
-  /// DDS topic names (ros2_topic()).
+  /// DDS topic names (ros2_topic()); `cmd` is cmd_drive's or cmd_vel's, as `route` says.
   std::string joint_states, imu, cmd;
+  Route route = Route::cmd_drive;
+  TwistType twist_type = TwistType::twist_stamped;  ///< cmd_vel's message (route cmd_vel)
   /// The wheel speeds from the MCU's motors/feedback (measured_velocity of each driver,
   /// best effort) instead of joint states; `feedback` is its topic.
   bool wheels_from_feedback = false;
@@ -39,12 +41,8 @@ struct JackalDdsTopics {
   std::function<void()> on_joint_states;
 };
 
-/// What the link knows at one instant (copied without allocation).
-struct JackalDdsSample {
-  double wheels[2] = {0.0, 0.0};    ///< [w_L, w_R] rad/s
-  double imu[3] = {0.0, 0.0, 0.0};  ///< [gyro z, acc x, acc y]
-  Clock::time_point joint_states_at{}, imu_at{};
-  double joint_states_stamp = 0.0;  ///< header.stamp of the latest joint states, s
+/// What the link knows at one instant (copied without allocation): the sensors, and
+struct JackalDdsSample : robot_io::SensorSample {
   bool intruder = false;            ///< another writer on the command topic
   bool qos_problem = false;         ///< an endpoint cannot match because of QoS
 };
@@ -67,8 +65,11 @@ class JackalDdsLink {
   std::string intruder() const;
   /// The QoS incompatibility found ("" if none), naming the topic and the policy.
   std::string qos_problem() const;
-  /// Writes one clearpath_platform_msgs/Drive (no allocation).
+  /// Writes one clearpath_platform_msgs/Drive (route cmd_drive; no allocation).
   void send(DriveMode mode, double left, double right);
+  /// Writes one body velocity on cmd_vel (route cmd_vel): linear.x = v m/s, angular.z =
+  /// omega rad/s, the rest zero; TwistStamped's stamp is the wall clock, frame base_link.
+  void send_twist(double v, double omega);
   /// Stops the watch thread and deletes the participant (idempotent).
   void close();
   bool open() const;
@@ -86,7 +87,7 @@ class JackalDdsLink {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The refusal for another writer on the command topic.
-std::string intruder_refusal(const std::string& topic, const std::string& writer);
+/// The refusal for another writer on the command topic of `route`.
+std::string intruder_refusal(Route route, const std::string& topic, const std::string& writer);
 
 }  // namespace aidrive::dds_io

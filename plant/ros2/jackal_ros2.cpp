@@ -13,6 +13,8 @@
 
 #include "engine/errors.hpp"
 #include "engine/hit_trigger.hpp"
+#include "plant/hit_timing.hpp"
+#include "plant/robot_block.hpp"
 
 namespace aidrive {
 
@@ -42,13 +44,6 @@ std::vector<std::string> split_names(const std::string& s) {
   return out;
 }
 
-bool joint_states_trigger(const Params& p) {
-  const std::string t = p.string("trigger", "none");
-  if (t != "none" && t != "joint_states")
-    p.fail("trigger", "expected none or joint_states, got '" + t + "'");
-  return t == "joint_states";
-}
-
 // The DDS topic of parameter `param` (default `fallback`) in the block's namespace.
 std::string topic(const Params& p, const std::string& ns, const std::string& param,
                   const std::string& fallback) {
@@ -64,9 +59,9 @@ struct JackalRos2::Run {
   dds_io::JackalDdsSample sample;
   bool finished = false;
   std::string stop_reason;
-  Clock::time_point wall_zero{};
-  long hits = 0, late = 0, clamped = 0, not_finite = 0;
-  double max_lateness = 0.0;
+  long clamped = 0, not_finite = 0;
+  robot_io::HitTiming timing;  // lateness, sensor ages, hit to write, timing_log
+  explicit Run(double rate) : timing(rate) {}
 };
 
 BlockDoc JackalRos2::doc(const BlockDoc* sim) {
@@ -74,9 +69,21 @@ BlockDoc JackalRos2::doc(const BlockDoc* sim) {
       "jackal_ros2",
       "The Jackal over ROS 2 (a J100 on Humble or Jazzy, or jackal_sim_node2) through plain "
       "Cyclone DDS, with jackal_sim's ports: platform/joint_states, sensors/imu_0/data in, "
-      "clearpath_platform_msgs/Drive on platform/motors/cmd_drive out (best effort), at `rate` "
-      "on the wall clock; stops the robot on every stop",
-      {{"mode", "", "velocity (wheel speeds, rad/s) | pwm (duty in [-1, 1]): the Drive mode sent"},
+      "clearpath_platform_msgs/Drive on platform/motors/cmd_drive out (best effort) or, route "
+      "cmd_vel, a body velocity to twist_mux, at `rate` on the wall clock; stops the robot on "
+      "every stop",
+      {{"mode", "",
+        "velocity (wheel speeds, rad/s) | pwm (duty in [-1, 1]): the Drive mode sent; twist "
+        "([v, omega] in m/s, rad/s) with route: cmd_vel"},
+       {"route", "cmd_drive",
+        "cmd_drive (Drive to the MCU; the platform's own writer stopped) | cmd_vel (body "
+        "velocity to twist_mux's external input, the platform running; mode twist)"},
+       {"cmd_vel_topic", "cmd_vel", "route cmd_vel: twist_mux's external input (0.5 s timeout)"},
+       {"cmd_vel_type", "twist_stamped",
+        "route cmd_vel: twist (geometry_msgs/Twist, Humble) | twist_stamped (TwistStamped, "
+        "Jazzy)"},
+       {"linear_limit", "2", "m/s, route cmd_vel: |v| (the J100's top speed)"},
+       {"angular_limit", "4", "rad/s, route cmd_vel: |omega| (the J100 controller's limit)"},
        {"rate", "500", "Hz: hits (latest sensors out, command written)"},
        {"namespace", "j100_0000", "the robot's ROS 2 namespace (robot.yaml system.ros2.namespace)"},
        {"domain", "ROS_DOMAIN_ID or 0", "DDS domain id (robot.yaml's ROS_DOMAIN_ID)"},
@@ -85,7 +92,7 @@ BlockDoc JackalRos2::doc(const BlockDoc* sim) {
         "sensor_msgs/Imu: angular_velocity.z, linear_acceleration.x/y (data_raw without the "
         "platform service; then imu_qos: best_effort)"},
        {"cmd_topic", "platform/motors/cmd_drive",
-        "clearpath_platform_msgs/Drive, written at `rate`"},
+        "route cmd_drive: clearpath_platform_msgs/Drive, written at `rate`"},
        {"wheel_source", "joint_states",
         "joint_states | feedback: w_L, w_R from the MCU's motors/feedback (measured_velocity; "
         "what is left when the platform service is stopped) instead of joint states"},
@@ -106,19 +113,15 @@ BlockDoc JackalRos2::doc(const BlockDoc* sim) {
        {"exclusive", "true",
         "refuse to run while another DDS writer (Clearpath's platform) writes cmd_drive"},
        {"trigger", "none",
-        "none | joint_states: each accepted joint-states sample releases the next hit at once"}},
+        "none | joint_states: each accepted joint-states sample releases the next hit at once"},
+       {"timing_log", "\"\"",
+        "CSV file: per hit, sensor arrival, hit and send times (steady clock, s); \"\" = none"}},
       {{"command", "2",
-        "[left, right]: wheel speeds in rad/s (mode velocity) or PWM duty (mode pwm)"}},
+        "[left, right]: wheel speeds in rad/s (mode velocity) or PWM duty (mode pwm); [v, "
+        "omega] in m/s, rad/s (mode twist, route cmd_vel)"}},
       {jackal_ports::encoders("the latest platform/joint_states"),
        jackal_ports::imu("the latest IMU sample")}};
-  if (sim) {
-    for (const auto& p : sim->params) {
-      const bool own = std::any_of(d.params.begin(), d.params.end(),
-                                   [&](const ParamDoc& q) { return q.name == p.name; });
-      if (!own)
-        d.params.push_back({p.name, "-", "(simulation only; ignored by jackal_ros2) " + p.doc});
-    }
-  }
+  robot_io::add_ignored_sim_params(d, sim, "jackal_ros2");
   return d;
 }
 
@@ -129,15 +132,18 @@ JackalRos2::JackalRos2(const Params& p)
       connect_timeout_(p.number("connect_timeout", 5.0)),
       stop_hold_(p.number("stop_hold", 0.1)),
       exclusive_(p.boolean("exclusive", true)),
-      trigger_joint_states_(joint_states_trigger(p)) {
-  limits_.mode = robot_io::parse_drive_mode(p);
+      trigger_joint_states_(robot_io::joint_states_trigger(p)),
+      timing_log_(p.string("timing_log", "")) {
+  read_command_route(p);
   limits_.velocity_limit = p.number("velocity_limit", 20.4);
   const std::string ns = p.string("namespace", "j100_0000");
   dds_io::require_ros2_name(p, "namespace", ns, true);
   topics_.domain = dds_io::domain_id(p);
   topics_.joint_states = topic(p, ns, "joint_states_topic", "platform/joint_states");
   topics_.imu = topic(p, ns, "imu_topic", "sensors/imu_0/data");
-  topics_.cmd = topic(p, ns, "cmd_topic", "platform/motors/cmd_drive");
+  topics_.cmd = topics_.route == dds_io::Route::cmd_vel
+                    ? topic(p, ns, "cmd_vel_topic", "cmd_vel")
+                    : topic(p, ns, "cmd_topic", "platform/motors/cmd_drive");
   topics_.feedback = topic(p, ns, "feedback_topic", "platform/motors/feedback");
   const std::string source = p.string("wheel_source", "joint_states");
   if (source != "joint_states" && source != "feedback")
@@ -175,12 +181,42 @@ JackalRos2::JackalRos2(const Params& p)
   add_output("imu", 3);
 }
 
+// route cmd_drive: mode velocity | pwm; route cmd_vel: mode twist and its message type.
+void JackalRos2::read_command_route(const Params& p) {
+  topics_.route = dds_io::parse_route(p);
+  const std::string mode = p.string("mode");
+  if (topics_.route == dds_io::Route::cmd_drive) {
+    if (mode == "twist")
+      p.fail("mode",
+             "twist ([v, omega]) is a body velocity: it goes through cmd_vel and twist_mux; set "
+             "route: cmd_vel");
+    limits_.mode = robot_io::parse_drive_mode(p);
+    return;
+  }
+  p.require(mode == "twist", "mode",
+            "route: cmd_vel sends a body velocity: expected twist ([v, omega]), got '" + mode + "'");
+  topics_.twist_type = dds_io::parse_twist_type(p);
+  twist_limits_[0] = p.number("linear_limit", 2.0);
+  twist_limits_[1] = p.number("angular_limit", 4.0);
+  for (auto [v, n] : {std::pair{twist_limits_[0], "linear_limit"}, {twist_limits_[1], "angular_limit"}})
+    p.require(std::isfinite(v) && v > 0, n, "must be positive and finite");
+}
+
+void JackalRos2::send(DriveMode mode, double a, double b) {
+  if (topics_.route == dds_io::Route::cmd_vel)
+    run_->dds->send_twist(a, b);  // the stop sequence's MODE_NONE: one more zero Twist
+  else
+    run_->dds->send(mode, a, b);
+}
+
 JackalRos2::~JackalRos2() {
   if (run_ && !run_->finished) finish(false);
 }
 
 void JackalRos2::start() {
-  run_ = std::make_unique<Run>();
+  run_ = std::make_unique<Run>(rate_);
+  if (!timing_log_.empty())
+    run_->timing.open_log(timing_log_, fmt::format("jackal_ros2 '{}'", name_));
   dds_io::JackalDdsTopics t = topics_;
   if (HitTrigger* trigger = hit_trigger(); trigger && trigger_joint_states_)
     t.on_joint_states = [trigger] { trigger->notify(); };
@@ -202,38 +238,31 @@ void JackalRos2::stop(const std::string& why) {
 
 void JackalRos2::output(const Context& c, std::span<Vector> y) {
   Run& R = *run_;
+  R.timing.hit(c.t);
   const auto now = Clock::now();
-  if (R.hits++ == 0)
-    R.wall_zero =
-        now - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(c.t));
-  const double lateness = seconds(R.wall_zero, now) - c.t;
-  R.max_lateness = std::max(R.max_lateness, lateness);
-  if (lateness > 0.5 / rate_) ++R.late;
 
   dds_io::JackalDdsLink& dds = *R.dds;
   dds_io::JackalDdsSample& s = R.sample;
   dds.sample(s);
   if (s.qos_problem) stop(dds.qos_problem());
-  if (exclusive_ && s.intruder) stop(dds_io::intruder_refusal(dds.cmd_topic(), dds.intruder()));
+  if (exclusive_ && s.intruder)
+    stop(dds_io::intruder_refusal(topics_.route, dds.cmd_topic(), dds.intruder()));
   const double js_age = seconds(s.joint_states_at, now), imu_age = seconds(s.imu_at, now);
-  if (js_age > timeout_) stop(silence(dds.joint_states_topic(), js_age, dds.joint_states_stats()));
-  if (imu_age > timeout_) stop(silence(dds.imu_topic(), imu_age, dds.imu_stats()));
+  if (js_age > timeout_)
+    stop(robot_io::silence(dds.joint_states_topic(), js_age, timeout_, dds.joint_states_stats()));
+  if (imu_age > timeout_)
+    stop(robot_io::silence(dds.imu_topic(), imu_age, timeout_, dds.imu_stats()));
   y[kEncoders] << s.wheels[0], s.wheels[1];
   y[kImu] << s.imu[0], s.imu[1], s.imu[2];
-}
-
-std::string JackalRos2::silence(const std::string& topic, double age,
-                                const robot_io::StreamStats& stats) const {
-  if (stats.rejected_since_accepted == 0)
-    return fmt::format("no {} for {:.3f} s (timeout {} s)", topic, age, timeout_);
-  return fmt::format("no valid {} for {:.3f} s (timeout {} s): {} arrived and were rejected ({})",
-                     topic, age, timeout_, stats.rejected_since_accepted,
-                     stats.first_since_accepted);
+  R.timing.sensor_age(js_age);
 }
 
 void JackalRos2::update(const Context& c, VecMap xd_next) {
   Run& R = *run_;
-  switch (robot_io::limit_command(limits_, c.u(0), sent_)) {
+  const bool twist = topics_.route == dds_io::Route::cmd_vel;
+  const robot_io::Limited limited = twist ? robot_io::limit_each(twist_limits_, c.u(0), sent_)
+                                          : robot_io::limit_command(limits_, c.u(0), sent_);
+  switch (limited) {
     case robot_io::Limited::not_finite:
       ++R.not_finite;
       xd_next.setZero();
@@ -244,8 +273,9 @@ void JackalRos2::update(const Context& c, VecMap xd_next) {
     case robot_io::Limited::ok:
       break;
   }
-  R.dds->send(limits_.mode, sent_[0], sent_[1]);
+  send(limits_.mode, sent_[0], sent_[1]);
   xd_next = sent_;
+  R.timing.sent(c.t, R.sample);
 }
 
 void JackalRos2::finish(bool normal) {
@@ -254,18 +284,20 @@ void JackalRos2::finish(bool normal) {
   R.finished = true;
   const bool can_send = R.dds && R.dds->open();
   if (can_send) {
-    robot_io::send_stop_sequence([&R](DriveMode m, double l, double r) { R.dds->send(m, l, r); },
+    robot_io::send_stop_sequence([this](DriveMode m, double a, double b) { send(m, a, b); },
                                  limits_.mode, rate_, stop_hold_);
     std::this_thread::sleep_for(std::chrono::duration<double>(kLinger));
     R.dds->close();
   }
   sent_.setZero();
+  R.timing.close_log();
   if (!normal) {
-    const std::string why = !R.stop_reason.empty() ? R.stop_reason
-                            : stop_requested()     ? std::string("interrupted")
-                                                   : std::string("the run ended with an error");
+    const std::string why = robot_io::stop_cause(R.stop_reason, stop_requested());
+    const char* sent = topics_.route == dds_io::Route::cmd_vel
+                           ? "sent the zero body velocity (zero Twist) on cmd_vel"
+                           : "sent the zero command and MODE_NONE";
     std::fprintf(stderr, "jackal_ros2 '%s': stopped (%s); %s\n", name_.c_str(), why.c_str(),
-                 can_send ? "sent the zero command and MODE_NONE" : "nothing sent (not connected)");
+                 can_send ? sent : "nothing sent (not connected)");
   }
 }
 
@@ -274,18 +306,20 @@ std::vector<std::string> JackalRos2::report() const {
   const Run& R = *run_;
   const dds_io::JackalDdsLink& dds = *R.dds;
   const auto js = dds.joint_states_stats(), imu = dds.imu_stats();
-  return {
+  std::vector<std::string> out = {
       fmt::format("DDS domain {}: {}: {} samples, max gap {:.3f} ms, {}; {}: {} samples, max gap "
                   "{:.3f} ms, {}",
                   topics_.domain, dds.joint_states_topic(), js.count, js.max_gap * 1e3,
                   robot_io::rejections(js), dds.imu_topic(), imu.count, imu.max_gap * 1e3,
                   robot_io::rejections(imu)),
-      fmt::format("{}: {} samples written, mode {} ({} commands clamped, {} not finite and not "
-                  "sent)",
-                  dds.cmd_topic(), dds.sent(), robot_io::mode_name(limits_.mode), R.clamped,
-                  R.not_finite),
-      fmt::format("timing: {} hits at {} Hz, {} later than half a period, max lateness {:.3f} ms",
-                  R.hits, rate_, R.late, R.max_lateness * 1e3)};
+      fmt::format("{}: {} samples written, {} ({} commands clamped, {} not finite and not sent)",
+                  dds.cmd_topic(), dds.sent(),
+                  topics_.route == dds_io::Route::cmd_vel
+                      ? std::string(dds_io::twist_message(topics_.twist_type))
+                      : "mode " + std::string(robot_io::mode_name(limits_.mode)),
+                  R.clamped, R.not_finite)};
+  for (auto& line : R.timing.report(dds.joint_states_topic(), "write")) out.push_back(line);
+  return out;
 }
 
 }  // namespace aidrive

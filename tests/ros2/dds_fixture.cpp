@@ -5,10 +5,14 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "jackal_ros2.h"
+#include "tests/support/sim_helpers.hpp"
 
 namespace aidrive::test {
 
@@ -89,7 +93,26 @@ std::vector<std::string> aidrive_run(const std::string& out, std::vector<std::st
       aidrive_cli(), "run", source_file(example), "--set", "plant.type=jackal_ros2",
       "--out",       out,   "--no-plot"};
   for (auto& e : extra) argv.push_back(std::move(e));
+  // The mutation check's fault (tests/mutation), given to the CLI as any user's --set.
+  std::ifstream in(source_file(example));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const Override& o : mutation_overrides(text)) {
+    argv.push_back("--set");
+    argv.push_back(o.key + "=" + o.value);
+  }
   return argv;
+}
+
+// The last row of a CSV log, as numbers.
+std::vector<double> last_row(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  std::vector<double> v;
+  std::istringstream row(last);
+  for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+  return v;
 }
 
 std::string j100_topic(const std::string& name) {
@@ -103,18 +126,12 @@ struct DriveRecorder::Impl {
 
   static void on_data(dds_entity_t rd, void* arg) {
     auto* self = static_cast<Impl*>(arg);
-    void* buf[1] = {nullptr};
-    dds_sample_info_t info[1];
-    while (dds_take(rd, buf, info, 1, 1) > 0) {
-      if (info[0].valid_data) {
-        const auto* d = static_cast<const clearpath_platform_msgs_msg_dds__Drive_*>(buf[0]);
-        std::lock_guard<std::mutex> lock(self->m);
-        self->records.push_back({d->mode, d->drivers[0], d->drivers[1]});
-      }
-      dds_return_loan(rd, buf, 1);
-      buf[0] = nullptr;
-    }
+    dds_io::take_each<clearpath_platform_msgs_msg_dds__Drive_>(rd, [self](const auto& d) {
+      std::lock_guard<std::mutex> lock(self->m);
+      self->records.push_back({d.mode, d.drivers[0], d.drivers[1]});
+    });
   }
+
 };
 
 DriveRecorder::DriveRecorder() : impl_(std::make_unique<Impl>()) {
@@ -135,6 +152,57 @@ DriveRecorder::~DriveRecorder() {
 }
 
 std::vector<DriveRecord> DriveRecorder::records() const {
+  std::lock_guard<std::mutex> lock(impl_->m);
+  return impl_->records;
+}
+
+struct TwistRecorder::Impl {
+  dds_io::Participant participant{test_domain(), "the test's cmd_vel recorder"};
+  dds_io::TwistType type;
+  mutable std::mutex m;
+  std::vector<TwistRecord> records;
+
+  explicit Impl(dds_io::TwistType t) : type(t) {}
+
+  void add(const geometry_msgs_msg_dds__Twist_& t, double stamp, const char* frame) {
+    std::lock_guard<std::mutex> lock(m);
+    records.push_back({t.linear.x, t.angular.z,
+                       std::abs(t.linear.y) + std::abs(t.linear.z) + std::abs(t.angular.x) +
+                           std::abs(t.angular.y),
+                       stamp, frame ? frame : ""});
+  }
+
+  static void on_data(dds_entity_t rd, void* arg) {
+    auto* self = static_cast<Impl*>(arg);
+    if (self->type == dds_io::TwistType::twist)
+      dds_io::take_each<geometry_msgs_msg_dds__Twist_>(
+          rd, [self](const auto& t) { self->add(t, 0.0, nullptr); });
+    else
+      dds_io::take_each<geometry_msgs_msg_dds__TwistStamped_>(rd, [self](const auto& s) {
+        self->add(s.twist, s.header.stamp.sec + 1e-9 * s.header.stamp.nanosec, s.header.frame_id);
+      });
+  }
+
+};
+
+TwistRecorder::TwistRecorder(dds_io::TwistType type) : impl_(std::make_unique<Impl>(type)) {
+  const dds_entity_t p = impl_->participant.get();
+  // Keep last 1 as twist_mux; the listener takes each sample as it arrives.
+  dds_qos_t* q = dds_io::ros2_qos(dds_io::Reliability::reliable, 1);
+  dds_listener_t* l = dds_create_listener(impl_.get());
+  dds_lset_data_available(l, &Impl::on_data);
+  const auto* desc = type == dds_io::TwistType::twist ? &geometry_msgs_msg_dds__Twist__desc
+                                                      : &geometry_msgs_msg_dds__TwistStamped__desc;
+  dds_create_reader(p, dds_io::make_topic(p, desc, j100_topic("cmd_vel"), "recorder"), q, l);
+  dds_delete_listener(l);
+  dds_delete_qos(q);
+}
+
+TwistRecorder::~TwistRecorder() {
+  impl_->participant.close();
+}
+
+std::vector<TwistRecord> TwistRecorder::records() const {
   std::lock_guard<std::mutex> lock(impl_->m);
   return impl_->records;
 }

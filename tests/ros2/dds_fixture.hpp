@@ -36,6 +36,9 @@ std::vector<std::string> aidrive_run(
     const std::string& out, std::vector<std::string> extra = {},
     const std::string& example = "examples/hil_velocity_step.yaml");
 
+/// The last row of a CSV log (an aidrive run's log.csv), as numbers.
+std::vector<double> last_row(const std::string& path);
+
 /// The DDS topic of the J100 topic `name` in namespace j100_0000.
 std::string j100_topic(const std::string& name);
 
@@ -50,6 +53,26 @@ class DriveRecorder {
   DriveRecorder();
   ~DriveRecorder();
   std::vector<DriveRecord> records() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct TwistRecord {
+  double v, omega;          ///< linear.x, angular.z
+  double other;             ///< the sum of |linear.y|, |linear.z|, |angular.x|, |angular.y|
+  double stamp;             ///< TwistStamped's header.stamp, s (0 for Twist)
+  std::string frame_id;     ///< TwistStamped's header.frame_id
+};
+
+/// A reader of cmd_vel as twist_mux's (reliable, keep last 1) in the given type: every
+/// sample received.
+class TwistRecorder {
+ public:
+  explicit TwistRecorder(dds_io::TwistType type);
+  ~TwistRecorder();
+  std::vector<TwistRecord> records() const;
 
  private:
   struct Impl;

@@ -19,18 +19,6 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-/// The last row of a CSV log, as numbers.
-std::vector<double> last_row(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  std::vector<double> v;
-  std::istringstream row(last);
-  for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
-  return v;
-}
-
 /// The mean of column `name` of a CSV log over t >= t0.
 double mean_from(const std::string& path, const std::string& name, double t0) {
   std::ifstream in(path);
@@ -106,14 +94,33 @@ TEST_CASE(
   test::TempDir dir("aidrive_ros2_hil");
   test::DriveRecorder recorder;
   test::ChildProcess node({test::jackal_sim_node2()}, dir.path() + "/node", env);
-  auto run = test::run_program(test::aidrive_run(dir.path() + "/run", {"--set", "time.duration=3"}),
-                               30s, env);
+  const std::string timing = dir.path() + "/timing.csv";
+  auto run = test::run_program(
+      test::aidrive_run(dir.path() + "/run",
+                        {"--set", "time.duration=3", "--set", "plant.timing_log=" + timing}),
+      30s, env);
   INFO(run.out << run.err);
   REQUIRE(run.code == 0);
   CHECK_THAT(run.out, Contains("rt/j100_0000/platform/motors/cmd_drive"));
+  // The timing log: a row per hit (3 s at 500 Hz), each hit after the joint states it
+  // used arrived and before its command was written; the wheels it read.
+  std::ifstream log(timing);
+  std::string line;
+  std::getline(log, line);
+  CHECK(line == "t,hit,joint_states_arrival,joint_states_stamp,sent,w_L,w_R");
+  int rows = 0, ordered = 0;
+  for (; std::getline(log, line); ++rows) {
+    std::vector<double> v;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    ordered += v.size() == 7 && v[2] <= v[1] && v[1] <= v[4] && v[3] > 0;
+  }
+  CHECK(rows >= 1500);
+  CHECK(ordered == rows);
+  CHECK_THAT(run.out, Contains("age of rt/j100_0000/platform/joint_states at the hits"));
   // The step [2, 3] rad/s from t = 1 s: the MCU's PID holds it within 0.3 rad/s after 2 s
   // (the plant's velocity loop settles in about 0.5 s; 0.3 rad/s is 10 % of the step).
-  const auto row = last_row(dir.path() + "/run/log.csv");
+  const auto row = test::last_row(dir.path() + "/run/log.csv");
   REQUIRE(row.size() == 8);  // t, cmd [2], encoders [2], imu [3]
   CHECK(row[3] == Approx(2.0).margin(0.3));
   CHECK(row[4] == Approx(3.0).margin(0.3));
@@ -143,7 +150,7 @@ TEST_CASE(
   INFO(run.out << run.err);
   REQUIRE(run.code == 0);
   CHECK_THAT(run.out, Contains("rt/j100_0000/platform/motors/feedback: "));
-  const auto row = last_row(dir.path() + "/run/log.csv");
+  const auto row = test::last_row(dir.path() + "/run/log.csv");
   REQUIRE(row.size() == 8);
   CHECK(row[3] == Approx(2.0).margin(0.3));  // as the joint-states run above
   CHECK(row[4] == Approx(3.0).margin(0.3));
@@ -167,7 +174,7 @@ TEST_CASE("on Ctrl-C jackal_ros2 sends the zero command then MODE_NONE and exits
 
 TEST_CASE(
     "when the robot vanishes (jackal_sim_node2 killed) jackal_ros2 stops on the sensor "
-    "timeout with the zero command then MODE_NONE and exits 1 naming the topic",
+    "timeout with the zero command then MODE_NONE and exits 1 naming the silent topic",
     "[ros2]") {
   const auto& env = test::dds_env();
   test::TempDir dir("aidrive_ros2_loss");
@@ -179,7 +186,10 @@ TEST_CASE(
   auto code = run.wait(10s);
   INFO(run.out() << run.err());
   REQUIRE(code == 1);
-  CHECK_THAT(run.err(), Contains("no rt/j100_0000/platform/joint_states for"));
+  // Both sensors fall silent: the one whose last sample is older times out first (the
+  // IMU's, at 70 Hz, when the node died between a joint-states sample and the next IMU one).
+  CHECK_THAT(run.err(), Contains("no rt/j100_0000/platform/joint_states for") ||
+                            Contains("no rt/j100_0000/sensors/imu_0/data for"));
   CHECK_THAT(run.err(), Contains("sent the zero command and MODE_NONE"));
   REQUIRE(test::wait_until([&] { return test::ends_with_zero_then_none(recorder.records()); }, 2s));
   CHECK(std::filesystem::exists(dir.path() + "/run/log.csv"));
