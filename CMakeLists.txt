@@ -59,6 +59,7 @@ if(AIDRIVE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 add_subdirectory(engine)
+add_subdirectory(expr)
 add_subdirectory(analysis)
 add_subdirectory(blocks)
 add_subdirectory(plant)

@@ -16,6 +16,7 @@ set(AIDRIVE_INCLUDE_DIR ${CMAKE_INSTALL_INCLUDEDIR}/aidrive)
 
 # Clean names under aidrive::.
 set_target_properties(aidrive_engine PROPERTIES EXPORT_NAME engine)
+set_target_properties(aidrive_expr PROPERTIES EXPORT_NAME expr)
 set_target_properties(aidrive_generic PROPERTIES EXPORT_NAME generic)
 set_target_properties(aidrive_ai PROPERTIES EXPORT_NAME ai)
 set_target_properties(aidrive_plant PROPERTIES EXPORT_NAME plant)
@@ -35,7 +36,7 @@ target_include_directories(aidrive_plugin INTERFACE
 target_link_libraries(aidrive_plugin INTERFACE Eigen3::Eigen fmt::fmt)
 set_target_properties(aidrive_plugin PROPERTIES EXPORT_NAME plugin)
 
-install(TARGETS aidrive aidrive_engine aidrive_generic aidrive_ai aidrive_plant aidrive_analysis
+install(TARGETS aidrive aidrive_engine aidrive_expr aidrive_generic aidrive_ai aidrive_plant aidrive_analysis
                 aidrive_version
                 aidrive_blocks aidrive_plugin
         EXPORT aidriveTargets
@@ -44,7 +45,7 @@ install(TARGETS aidrive aidrive_engine aidrive_generic aidrive_ai aidrive_plant 
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # Public headers, in the layout block code includes them by ("engine/block.hpp").
-foreach(dir engine blocks/generic blocks/ai plant analysis)
+foreach(dir engine expr blocks/generic blocks/ai plant analysis)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${AIDRIVE_INCLUDE_DIR}/${dir}
           FILES_MATCHING PATTERN "*.hpp" PATTERN "cli" EXCLUDE PATTERN "ros" EXCLUDE
           PATTERN "ros2" EXCLUDE)

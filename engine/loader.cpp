@@ -167,6 +167,21 @@ struct Loader {
     }
   }
 
+  // The numbers of the params: section (what expressions may name); entries
+  // that are not numbers are left out, and errors in them are reported where used.
+  std::map<std::string, double> numeric_params() const {
+    std::map<std::string, double> out;
+    if (!params || !params.IsMap()) return out;
+    for (const auto& kv : params) {
+      try {
+        Value v = value(kv.second, path);
+        if (const double* d = std::get_if<double>(&v.data)) out[kv.first.as<std::string>()] = *d;
+      } catch (const InputError&) {
+      }
+    }
+    return out;
+  }
+
   static bool looks_non_finite(std::string s) {
     for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (!s.empty() && (s[0] == '+' || s[0] == '-')) s = s.substr(1);
@@ -231,12 +246,59 @@ struct Loader {
     throw InputError(fmt::format("expected a number in this list, got {}", v.kind()), loc);
   }
 
+  // Where a string scalar's text starts (after its opening quote), or "" when
+  // unknown (a multi-line string).
+  std::string content_where(const YAML::Node& n, const std::string& file) const {
+    const YAML::Mark m = n.Mark();
+    if (m.is_null() || n.Scalar().find('\n') != std::string::npos) return {};
+    const int quote = n.Tag() == "!" ? 1 : 0;
+    return fmt::format("{}:{}:{}", file, m.line + 1, m.column + 1 + quote);
+  }
+
+  // A list whose first element is a string: a list of strings (e.g. expressions);
+  // a number in it is taken as its text.
+  Value string_list(const YAML::Node& n, const std::string& file, int depth) const {
+    std::vector<std::string> items, item_where;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string loc = where(n[i], file);
+      if (!n[i].IsScalar()) throw InputError("expected a string in this list", loc);
+      Value v = scalar(n[i], loc, depth);
+      if (const auto* s = std::get_if<std::string>(&v.data)) {
+        items.push_back(*s);
+        item_where.push_back(n[i].Scalar() == *s ? content_where(n[i], file) : std::string());
+      } else if (std::holds_alternative<double>(v.data)) {
+        items.push_back(n[i].Scalar());
+        item_where.push_back(content_where(n[i], file));
+      } else {
+        throw InputError(fmt::format("expected a string in this list, got {}", v.kind()), loc);
+      }
+    }
+    Value out = Value::strings(std::move(items), where(n, file));
+    out.item_where = std::move(item_where);
+    return out;
+  }
+
+  bool starts_with_string(const YAML::Node& n, const std::string& file, int depth) const {
+    if (n.size() == 0 || !n[0].IsScalar()) return false;
+    try {
+      return std::holds_alternative<std::string>(scalar(n[0], where(n[0], file), depth).data);
+    } catch (const InputError&) {
+      return false;  // reported as a bad number by the vector reader
+    }
+  }
+
   Value value(const YAML::Node& n, const std::string& file, int depth = 0) const {
     std::string loc = where(n, file);
     if (n.IsNull()) throw InputError("expected a value, got nothing", loc);
-    if (n.IsScalar()) return scalar(n, loc, depth);
+    if (n.IsScalar()) {
+      Value v = scalar(n, loc, depth);
+      if (const auto* s = std::get_if<std::string>(&v.data); s && n.Scalar() == *s)
+        v.item_where = {content_where(n, file)};
+      return v;
+    }
     if (n.IsMap())
       throw InputError("expected a number, string, boolean or list, got a mapping", loc);
+    if (starts_with_string(n, file, depth)) return string_list(n, file, depth);
     // A sequence: of numbers (a vector) or of sequences (a matrix, list of rows).
     if (n.size() > 0 && n[0].IsSequence()) {
       const std::size_t rows = n.size(), cols = n[0].size();
@@ -460,6 +522,7 @@ struct Loader {
     params = root["params"];
     if (params && !params.IsMap())
       fail(params, path, "'params' must be a mapping of name to value");
+    const std::map<std::string, double> constants = numeric_params();
     if (YAML::Node n = root["diagram"])
       out.name = string_of(n, path, "diagram");
     else
@@ -490,6 +553,7 @@ struct Loader {
                         did_you_mean(type, registry.types()), fmt::join(registry.types(), ", ")),
             where(b["type"], path));
       Params p(name, type, bwhere);
+      p.set_constants(constants);
       for (const auto& pkv : b) {
         std::string key = pkv.first.as<std::string>();
         if (key == "type") continue;

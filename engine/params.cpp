@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "engine/errors.hpp"
 
@@ -20,6 +21,9 @@ std::string Value::kind() const {
     }
     std::string operator()(const Eigen::MatrixXd& m) const {
       return fmt::format("a {}x{} matrix", m.rows(), m.cols());
+    }
+    std::string operator()(const std::vector<std::string>& l) const {
+      return fmt::format("a list of {} string{}", l.size(), l.size() == 1 ? "" : "s");
     }
   } visitor;
   return std::visit(visitor, data);
@@ -44,6 +48,35 @@ void Params::fail(const std::string& name, const std::string& message) const {
 bool Params::broadcasts(const std::string& name) const {
   auto it = values_.find(name);
   return it == values_.end() || std::holds_alternative<double>(it->second.data);
+}
+
+std::vector<std::string> Params::strings(const std::string& name) const {
+  const Value& v = value(name);
+  if (const auto* l = std::get_if<std::vector<std::string>>(&v.data)) return *l;
+  if (const auto* s = std::get_if<std::string>(&v.data)) return {*s};
+  if (const double* d = std::get_if<double>(&v.data)) return {fmt::format("{}", *d)};
+  if (const auto* vec = std::get_if<Eigen::VectorXd>(&v.data)) {
+    std::vector<std::string> out;
+    for (double x : *vec) out.push_back(fmt::format("{}", x));
+    return out;
+  }
+  fail(name, "expected a string or a list of strings, got " + v.kind());
+}
+
+std::string Params::where_in(const std::string& name, int item, int pos) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return where_;
+  const Value& v = it->second;
+  if (item < 0 || static_cast<std::size_t>(item) >= v.item_where.size() ||
+      v.item_where[static_cast<std::size_t>(item)].empty())
+    return where(name);
+  const std::string& w = v.item_where[static_cast<std::size_t>(item)];
+  const auto colon = w.rfind(':');
+  if (colon == std::string::npos) return w;
+  char* end = nullptr;
+  const long col = std::strtol(w.c_str() + colon + 1, &end, 10);
+  if (!end || *end != '\0' || col < 1) return w;
+  return fmt::format("{}:{}", w.substr(0, colon), col + pos);
 }
 
 const Value& Params::value(const std::string& name) const {

@@ -12,22 +12,30 @@
 
 namespace aidrive {
 
-/// One parameter value: a number, a boolean, a string, a vector (a flat list)
-/// or a matrix (a list of rows).
+/// One parameter value: a number, a boolean, a string, a vector (a flat list),
+/// a matrix (a list of rows) or a list of strings (e.g. expressions).
 struct Value {
-  std::variant<double, bool, std::string, Eigen::VectorXd, Eigen::MatrixXd> data;
+  std::variant<double, bool, std::string, Eigen::VectorXd, Eigen::MatrixXd,
+               std::vector<std::string>>
+      data;
   std::string where;  ///< "file:line:col", or empty
+  /// A string's or each listed string's first character, "file:line:col" (so that
+  /// a position inside the text can be named); empty when unknown.
+  std::vector<std::string> item_where;
 
-  static Value number(double x, std::string where = {}) { return {x, std::move(where)}; }
+  static Value number(double x, std::string where = {}) { return {x, std::move(where), {}}; }
   static Value vector(Eigen::VectorXd v, std::string where = {}) {
-    return {std::move(v), std::move(where)};
+    return {std::move(v), std::move(where), {}};
   }
   static Value matrix(Eigen::MatrixXd m, std::string where = {}) {
-    return {std::move(m), std::move(where)};
+    return {std::move(m), std::move(where), {}};
   }
-  static Value boolean(bool b, std::string where = {}) { return {b, std::move(where)}; }
+  static Value boolean(bool b, std::string where = {}) { return {b, std::move(where), {}}; }
   static Value string(std::string s, std::string where = {}) {
-    return {std::move(s), std::move(where)};
+    return {std::move(s), std::move(where), {}};
+  }
+  static Value strings(std::vector<std::string> s, std::string where = {}) {
+    return {std::move(s), std::move(where), {}};
   }
   std::string kind() const;  ///< "number", "vector of 3", ...
 };
@@ -65,6 +73,16 @@ class Params {
   /// A number is a 1x1 matrix; a flat list is a single row.
   Eigen::MatrixXd matrix(const std::string& name) const;
   Eigen::MatrixXd matrix(const std::string& name, const Eigen::MatrixXd& fallback) const;
+  /// A string is a list of one; a number is taken as its text (`0` is the
+  /// expression "0").
+  std::vector<std::string> strings(const std::string& name) const;
+  /// Where character `pos` (0-based) of string `item` of a parameter was written:
+  /// "file:line:col" when the file position of that string is known (a string
+  /// on one line), else the parameter's location.
+  std::string where_in(const std::string& name, int item, int pos) const;
+  /// The diagram's `params:` numbers by name (expressions may use them); set by the loader.
+  void set_constants(std::map<std::string, double> c) { constants_ = std::move(c); }
+  const std::map<std::string, double>& constants() const { return constants_; }
   /// Raw access (e.g. for "scalar or matrix" parameters).
   const Value& value(const std::string& name) const;
 
@@ -78,6 +96,7 @@ class Params {
  private:
   std::string block_, type_, where_;
   std::map<std::string, Value> values_;
+  std::map<std::string, double> constants_;
 };
 
 }  // namespace aidrive

@@ -30,6 +30,7 @@ aidrive_test_area(engine SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                   SUNDIALS::sunmatrixdense_shared)  # the linear solver is tested through SUNDIALS
 aidrive_test_area(blocks)
 aidrive_test_area(ai)
+aidrive_test_area(expr aidrive_expr)
 aidrive_test_area(plant)
 aidrive_test_area(cli)
 aidrive_test_area(hardening)

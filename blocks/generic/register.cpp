@@ -2,6 +2,7 @@
 
 #include "blocks/generic/clock.hpp"
 #include "blocks/generic/constant.hpp"
+#include "blocks/generic/expression.hpp"
 #include "blocks/generic/gain.hpp"
 #include "blocks/generic/integrator.hpp"
 #include "blocks/generic/mux.hpp"
@@ -40,6 +41,7 @@ void register_generic_blocks(Registry& registry) {
   add<Zoh>(registry);
   add<UnitDelay>(registry);
   add<StateSpace>(registry);
+  add<Expression>(registry);
 }
 
 }  // namespace aidrive

@@ -1,0 +1,217 @@
+// The expression compiler (expr/expr.hpp): values, exact Jacobians against finite
+// differences at random points, precedence, parse errors with their positions
+// and suggestions, and evaluation without allocation.
+#include "expr/expr.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "tests/support/alloc_counter.hpp"
+
+using namespace aidrive;
+using namespace aidrive::expr;
+
+namespace {
+
+Symbols xyz() {
+  return {{{"x", 3}, {"u", 2}, {"t", 1, true}}, {{"tau", 0.5}, {"g", 9.81}}};
+}
+
+std::shared_ptr<const Program> compile(const std::vector<std::string>& e,
+                                       const Symbols& s = xyz()) {
+  return std::make_shared<const Program>(Program::compile(e, s));
+}
+
+double value_of(const std::string& e) {
+  Evaluator ev(compile({e}));
+  double y = 0.0;
+  ev.values(&y);
+  return y;
+}
+
+// The error an expression gives: its position and message.
+ParseError error_of(const std::string& e) {
+  try {
+    Program::compile({e}, xyz());
+  } catch (const ParseError& err) {
+    return err;
+  }
+  FAIL("no parse error for \"" << e << "\"");
+  throw std::logic_error("unreachable");
+}
+
+}  // namespace
+
+TEST_CASE("expressions give the values of the same C++ formulas", "[expr]") {
+  Evaluator e(compile({"(u[0] - x[0]) / tau", "x[2] * cos(x[1])", "-x[0]^2 + max(u[1], 0)",
+                       "g * sin(x[1]) - 2.5e-1 * t", "pow(x[2], 1.5) + atan2(x[1], x[0])"}));
+  const double x[3] = {0.3, -1.2, 2.0}, u[2] = {1.5, -0.7}, t = 4.0;
+  double* z = e.input();
+  std::copy(x, x + 3, z);
+  std::copy(u, u + 2, z + 3);
+  z[5] = t;
+  double y[5];
+  e.values(y);
+  CHECK(y[0] == Approx((u[0] - x[0]) / 0.5).epsilon(1e-15));
+  CHECK(y[1] == Approx(x[2] * std::cos(x[1])).epsilon(1e-15));
+  CHECK(y[2] == Approx(-x[0] * x[0] + 0.0).epsilon(1e-15));
+  CHECK(y[3] == Approx(9.81 * std::sin(x[1]) - 0.25 * t).epsilon(1e-15));
+  CHECK(y[4] == Approx(std::pow(x[2], 1.5) + std::atan2(x[1], x[0])).epsilon(1e-15));
+}
+
+TEST_CASE("operators follow the usual precedence: ^ over unary minus, right associative",
+          "[expr]") {
+  CHECK(value_of("-2^2") == -4.0);
+  CHECK(value_of("2^3^2") == 512.0);
+  CHECK(value_of("1 - 2 - 3") == -4.0);
+  CHECK(value_of("8 / 2 / 2") == 2.0);
+  CHECK(value_of("2 + 3 * 4") == 14.0);
+  CHECK(value_of("(2 + 3) * 4") == 20.0);
+  CHECK(value_of("2^-1") == 0.5);
+  CHECK(value_of("--3") == 3.0);
+  CHECK(value_of("min(3, -1) + abs(-2)") == 1.0);
+}
+
+TEST_CASE("Jacobians are exact: every function against central differences at random points",
+          "[expr]") {
+  // Domains: x in [0.2, 0.9] (asin, acos, log, sqrt, pow defined), u in [-1, 1].
+  const std::vector<std::string> e = {
+      "(u[0] - x[0]) / tau",        "x[2] * cos(x[1])",         "sin(x[0]) * tan(x[1])",
+      "asin(x[0]) + acos(x[1]) + atan(u[0])", "exp(u[1]) * log(x[2])",
+      "sqrt(x[0] + x[1]) / x[2]",   "tanh(u[0] * x[1])",        "abs(u[0]) + abs(u[1] - 2)",
+      "pow(x[0], u[1]) + x[1]^3",   "atan2(u[0], x[2]) - x[0]^-0.5",
+      "min(x[0], x[1]) * max(u[0], u[1])", "-x[2]^2 * t + g"};
+  Evaluator ev(compile(e));
+  const int n = ev.program().inputs(), m = ev.program().outputs();
+  REQUIRE(n == 6);
+  std::mt19937 rng(16);
+  std::uniform_real_distribution<double> in_x(0.2, 0.9), in_u(-1.0, 1.0);
+  Eigen::MatrixXd J(m, n);
+  Eigen::VectorXd y(m), yp(m), ym(m);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::VectorXd z(n);
+    z << in_x(rng), in_x(rng), in_x(rng), in_u(rng), in_u(rng), in_u(rng);
+    std::copy(z.data(), z.data() + n, ev.input());
+    ev.jacobian(y.data(), J.data(), m);
+    for (int k = 0; k < n; ++k) {
+      const double h = 1e-6;
+      Eigen::VectorXd zp = z, zm = z;
+      zp[k] += h;
+      zm[k] -= h;
+      std::copy(zp.data(), zp.data() + n, ev.input());
+      ev.values(yp.data());
+      std::copy(zm.data(), zm.data() + n, ev.input());
+      ev.values(ym.data());
+      const Eigen::VectorXd fd = (yp - ym) / (2 * h);
+      for (int r = 0; r < m; ++r) {
+        INFO("expression " << e[static_cast<std::size_t>(r)] << ", input " << k << ", z = "
+                           << z.transpose());
+        CHECK(J(r, k) == Approx(fd[r]).margin(1e-6).epsilon(1e-6));
+      }
+    }
+    // jacobian() gives the same values as values()
+    std::copy(z.data(), z.data() + n, ev.input());
+    ev.values(yp.data());
+    CHECK((y - yp).cwiseAbs().maxCoeff() == 0.0);
+  }
+}
+
+TEST_CASE("which variables an expression uses is known structurally", "[expr]") {
+  const auto p = compile({"x[0] * 0 + 1", "u[1] + t", "tau"});
+  CHECK(p->uses(0, 0));
+  CHECK_FALSE(p->uses(0, 1));
+  CHECK(p->uses(1, 1));
+  CHECK(p->uses(1, 2));
+  CHECK_FALSE(p->uses(2, 0));
+  CHECK_FALSE(p->uses(2, 1));
+}
+
+TEST_CASE("parameters and constant subexpressions are folded out of the tape", "[expr]") {
+  CHECK(compile({"2 * g * tau + sin(0) + 1"})->tape_size() == 0);
+  CHECK(compile({"x[0] * (2 * g)"})->tape_size() == 1);
+}
+
+TEST_CASE("parse errors name the position in the expression", "[expr]") {
+  struct Case {
+    std::string expression;
+    int position;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"x[0] +", 6, "expected a number, a name or '(', found the end"},
+      {"(x[0] + 1", 9, "expected ')' to close '('"},
+      {"x[0] + 1)", 8, "unmatched ')'"},
+      {"x[0] 2", 5, "after a complete expression"},
+      {"x[3]", 0, "'x[3]' is out of range: 'x' has 3 elements (0..2)"},
+      {"x + 1", 0, "'x' is a vector of 3: write 'x[i]'"},
+      {"x[i]", 2, "the index of 'x' must be a whole number"},
+      {"t[0]", 1, "'t' is a scalar"},
+      {"tau[1]", 3, "'tau' is a parameter (a number), not a vector"},
+      {"2 * sin(x[0], 1)", 4, "'sin' takes 1 argument, got 2"},
+      {"cos + 1", 0, "'cos' is a function: write cos(...)"},
+      {"x[0] $ 2", 5, "after a complete expression"},
+      {"# 2", 0, "unexpected '#'"},
+      {"1e+", 1, "the exponent of a number needs digits"},
+      {"   ", 0, "empty expression"},
+      {"1 + 1e999", 4, "number out of range"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.expression);
+    const ParseError e = error_of(c.expression);
+    CHECK(e.position() == c.position);
+    CHECK_THAT(e.message(), Catch::Contains(c.message));
+    CHECK(e.item() == 0);
+  }
+}
+
+TEST_CASE("deep nesting is an error, not a stack overflow", "[expr]") {
+  const ParseError e = error_of(std::string(100000, '(') + "1");
+  CHECK_THAT(e.message(), Catch::Contains("nests deeper than 200 levels"));
+  CHECK(e.position() == 200);  // at the 201st "("
+  CHECK_THAT(error_of(std::string(100000, '-') + "1").message(), Catch::Contains("nests deeper"));
+  CHECK(value_of(std::string(150, '(') + "1" + std::string(150, ')')) == 1.0);
+}
+
+TEST_CASE("an unknown name or function is an error with the nearest known name", "[expr]") {
+  const ParseError name = error_of("(u[0] - x[0]) / tua");
+  CHECK(name.position() == 16);
+  CHECK_THAT(name.message(), Catch::Contains("unknown name 'tua'; did you mean 'tau'?"));
+  CHECK_THAT(name.message(), Catch::Contains("variables: x[i], u[i], t; parameters: g, tau"));
+  const ParseError fn = error_of("x[0] * coss(x[1])");
+  CHECK(fn.position() == 7);
+  CHECK_THAT(fn.message(), Catch::Contains("unknown function 'coss'; did you mean 'cos'?"));
+  // The item of a list of expressions is named.
+  try {
+    Program::compile({"x[0]", "x[1] +* 2"}, xyz());
+    FAIL("no error");
+  } catch (const ParseError& e) {
+    CHECK(e.item() == 1);
+    CHECK(e.position() == 6);
+  }
+}
+
+TEST_CASE("check() accepts variables of unknown size and still finds names and syntax",
+          "[expr]") {
+  Symbols s = xyz();
+  s.variables[0].size = -1;
+  CHECK_NOTHROW(Program::check({"x[41] + u[1]"}, s));
+  CHECK_THROWS_AS(Program::check({"x[0] + w[0]"}, s), ParseError);
+  CHECK_THROWS_AS(Program::check({"u[2]"}, s), ParseError);
+}
+
+TEST_CASE("evaluating values and Jacobians allocates nothing", "[expr]") {
+  if (!test::allocation_counting_available()) {
+    test::allocation_counting_unavailable("expression evaluation");
+    return;
+  }
+  Evaluator e(compile({"x[2] * cos(x[1]) + u[0]^2", "exp(-t / tau) * x[0]"}));
+  double y[2], J[12];
+  test::AllocationCounter count;
+  for (int i = 0; i < 100; ++i) {
+    e.input()[5] = i * 0.01;
+    e.values(y);
+    e.jacobian(y, J, 2);
+  }
+  CHECK(count.count() == 0);
+}
