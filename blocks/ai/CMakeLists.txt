@@ -2,4 +2,4 @@
 file(GLOB AIDRIVE_AI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(aidrive_ai ${AIDRIVE_AI_SOURCES})
 target_compile_options(aidrive_ai PRIVATE ${AIDRIVE_WARNINGS})
-target_link_libraries(aidrive_ai PUBLIC aidrive_engine)
+target_link_libraries(aidrive_ai PUBLIC aidrive_engine aidrive_expr)

@@ -94,14 +94,15 @@ BlockDoc layer_doc() {
   doc.summary =
       "One active inference layer (thesis ch. 5.1): beliefs mu_x~ about hidden states pulled "
       "to a prior by f = (eta - mu_x)/tau, optional observations y~ = G_y mu_x~, causal states "
-      "mu_v~ ~ G_v mu_x~ passed down, actions a; gradient descent on F (docs/design.md §4)";
+      "mu_v~ ~ G_v mu_x~ passed down, actions a; gradient descent on F (docs/design.md §4); "
+      "or a nonlinear model f(mu, eta), g_y(mu), g_v(mu) written as expressions";
   doc.params = model_param_docs({"n_x",     "order",   "tau",     "kappa_x", "pi_x",
                                  "sigma_x", "mu_x0",   "n_y",     "G_y",     "G_y_kinematics",
                                  "pi_y",    "sigma_y", "n_v",     "G_v",     "G_v_kinematics",
                                  "pi_v",    "sigma_v", "kappa_v", "c",       "mu_v0",
                                  "dy_dv",   "n_a",     "dy_da",   "kappa_a", "a_min",
                                  "a_max",   "a0",      "r",       "b",       "alpha",
-                                 "rate"});
+                                 "rate",    "f",       "g_y",     "g_v"});
   doc.inputs = {
       {"prior", "n_x", "eta, the prior on mu_x (order 0; higher orders are zero)"},
       {"y", "n_y*(order+1)", "generalized observations (only with n_y/G_y), e.g. a generalizer"},

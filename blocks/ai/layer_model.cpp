@@ -9,6 +9,7 @@
 
 #include "blocks/ai/kinematic_map.hpp"
 #include "engine/errors.hpp"
+#include "expr/parameters.hpp"
 
 namespace aidrive {
 
@@ -67,6 +68,16 @@ const std::map<std::string, ParamDoc>& catalogue() {
         {"mu_x0", "0", "initial mu_x: n_x numbers (order 0, higher orders 0) or n_x*(order+1)"},
         {"mu_v0", "0", "initial mu_v: n_v numbers (order 0) or n_v*(order+1)"},
         {"a0", "0", "initial action: a number or a list of n_a"},
+        {"f", "none (f = (eta - mu_x)/tau)",
+         "nonlinear dynamics f(mu, eta): n_x expressions of mu[i] (mu_x^(0)), eta[i] (the "
+         "prior) and the diagram's params:, e.g. [\"(eta[0] - mu[0]) / T\", \"mu[2] * "
+         "cos(mu[1])\"]; replaces tau (docs/active_inference.md, Nonlinear models)"},
+        {"g_y", "none (G_y)",
+         "nonlinear observation map g_y(mu): one expression of mu[i] and params: per "
+         "observation; instead of G_y / G_y_kinematics"},
+        {"g_v", "none (G_v)",
+         "nonlinear causal map g_v(mu): one expression of mu[i] and params: per causal state; "
+         "instead of G_v / G_v_kinematics"},
         {"rate", "none (continuous)",
          "Hz; without it the state is continuous (integrated by the solver), with it the block "
          "is discrete and updates its state by forward Euler at this rate (the thesis: 500)"},
@@ -214,10 +225,36 @@ std::vector<ParamDoc> model_param_docs(const std::vector<std::string>& names) {
   return out;
 }
 
+namespace {
+
+// An expression map (g_y, g_v) instead of a matrix: its number of expressions,
+// checked against n_<x> when given; 0 when the map is linear.
+int parse_expression_map(const Params& p, const std::string& n_name, const std::string& name,
+                         const std::string& G_name, int n_x,
+                         std::shared_ptr<const expr::Program>& out) {
+  if (!p.has(name)) return 0;
+  for (const auto& other : {G_name, G_name + "_kinematics"})
+    p.require(!p.has(other), other, fmt::format("give either {} or {}, not both", name, other));
+  const int n = static_cast<int>(expr::expressions(p, name).size());
+  if (p.has(n_name))
+    p.require(p.integer(n_name) == n, n_name,
+              fmt::format("is {} but {} has {} expressions", p.integer(n_name), name, n));
+  out = expr::compile_parameter(p, name, expr::symbols(p, {{"mu", n_x}}));
+  return n;
+}
+
+}  // namespace
+
 LayerModel parse_layer_model(const Params& p) {
   LayerModel m;
   m.n_x = parse_count(p, "n_x");
   m.order = parse_order(p);
+  if (p.has("f")) {  // f(mu, eta) replaces the attractor (eta - mu)/tau
+    p.require(!p.has("tau"), "tau", "has no effect with f (write the time constant into f)");
+    m.f = expr::compile_parameter(p, "f", expr::symbols(p, {{"mu", m.n_x}, {"eta", m.n_x}}));
+    p.require(m.f->outputs() == m.n_x, "f",
+              fmt::format("needs n_x = {} expressions, got {}", m.n_x, m.f->outputs()));
+  }
   m.tau = parse_tau(p);
   m.kappa_x = p.number("kappa_x", 1.0);
   p.require(m.kappa_x >= 0, "kappa_x", "must not be negative");
@@ -228,13 +265,15 @@ LayerModel parse_layer_model(const Params& p) {
   unused_without(p, kinematic, {"r", "b", "alpha"}, "G_y_kinematics or G_v_kinematics");
 
   // Observations (eq. 2.2).
-  m.n_y = parse_mapping(p, "n_y", "G_y", m.n_x, m.G_y);
+  m.n_y = parse_expression_map(p, "n_y", "g_y", "G_y", m.n_x, m.g_y);
+  if (m.n_y == 0) m.n_y = parse_mapping(p, "n_y", "G_y", m.n_x, m.G_y);
   unused_without(p, m.n_y > 0, {"pi_y", "sigma_y", "n_a", "dy_da", "dy_dv"},
                  "observations (n_y, G_y or G_y_kinematics)");
   if (m.n_y > 0) m.pi_y = parse_precision(p, "pi_y", "sigma_y", m.n_y, m.order);
 
   // Causal states (eq. 5.2-5.4).
-  m.n_v = parse_mapping(p, "n_v", "G_v", m.n_x, m.G_v);
+  m.n_v = parse_expression_map(p, "n_v", "g_v", "G_v", m.n_x, m.g_v);
+  if (m.n_v == 0) m.n_v = parse_mapping(p, "n_v", "G_v", m.n_x, m.G_v);
   unused_without(p, m.n_v > 0, {"pi_v", "sigma_v", "kappa_v", "c", "mu_v0", "dy_dv"},
                  "causal states (n_v, G_v or G_v_kinematics)");
   if (m.n_v > 0) {
@@ -282,7 +321,23 @@ LayerWork::LayerWork(const LayerModel& m)
       dF_dmu_x(m.len(m.n_x)),
       dF_dmu_v(m.len(m.n_v)),
       dF_da(m.n_a),
-      up(m.n_x) {}
+      up(m.n_x) {
+  if (m.f) {
+    f.emplace(m.f);
+    f0.resize(m.n_x);
+    J_f.resize(m.n_x, 2 * m.n_x);
+  }
+  if (m.g_y) {
+    g_y.emplace(m.g_y);
+    g_y0.resize(m.n_y);
+    J_gy.resize(m.n_y, m.n_x);
+  }
+  if (m.g_v) {
+    g_v.emplace(m.g_v);
+    g_v0.resize(m.n_v);
+    J_gv.resize(m.n_v, m.n_x);
+  }
+}
 
 // The layer-level equations below are written as loops over orders k and
 // components, fused per equation: with the few components and orders of a layer
@@ -341,8 +396,38 @@ void minus_per_order(const Eigen::MatrixXd& G, const double* a, const double* x,
 }
 }  // namespace
 
+namespace {
+// Value g(mu_x^(0)) and Jacobian J of an expression map of mu, into `value`, `J`.
+void evaluate_map(expr::Evaluator& e, const double* mu0, int n_x, Eigen::VectorXd& value,
+                  Eigen::MatrixXd& J) {
+  std::copy(mu0, mu0 + n_x, e.input());
+  e.jacobian(value.data(), J.data(), static_cast<int>(J.rows()));
+}
+
+// eps_x~ of a nonlinear f, local-linear on the higher orders (docs/active_inference.md):
+// eps_x^(0) = mu_x^(1) - f(mu_x^(0), eta), eps_x^(k) = mu_x^(k+1) - (df/dmu) mu_x^(k), k >= 1,
+// with mu_x^(p+1) = 0 (eq. 2.3, 4.9 with f in place of (eta - mu_x)/tau).
+void nonlinear_eps_x(const LayerModel& m, const double* mx, const gc::CRef& eta, LayerWork& w) {
+  const int nx = m.n_x, p = m.order;
+  double* in = w.f->input();
+  std::copy(mx, mx + nx, in);
+  for (int j = 0; j < nx; ++j) in[nx + j] = eta[j];
+  w.f->jacobian(w.f0.data(), w.J_f.data(), nx);
+  const double* A = w.J_f.data();  // df/dmu: the first n_x columns
+  double* ex = w.eps_x.data();
+  for (int i = 0; i < nx; ++i) ex[i] = (p > 0 ? mx[nx + i] : 0.0) - w.f0[i];
+  for (int k = 1; k <= p; ++k)
+    for (int i = 0; i < nx; ++i) {
+      double s = 0.0;
+      for (int j = 0; j < nx; ++j) s += A[j * nx + i] * mx[k * nx + j];
+      ex[k * nx + i] = (k < p ? mx[(k + 1) * nx + i] : 0.0) - s;
+    }
+}
+}  // namespace
+
 void layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_v,
                   const gc::CRef& eta, const gc::CRef& y, LayerWork& w) {
+  if (m.f || m.g_y || m.g_v) return nonlinear_layer_errors(m, mu_x, mu_v, eta, y, w);
   const int nx = m.n_x, lx = m.len(nx), orders = m.order + 1;
   const double tau = m.tau;
   const double* mx = mu_x.data();
@@ -359,6 +444,40 @@ void layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_
   // eps_v^(k) = mu_v^(k) - G_v mu_x^(k) (eq. 5.2)
   if (m.n_v > 0)
     minus_per_order(m.G_v, mu_v.data(), mx, m.pi_v.data(), orders, w.eps_v.data(), w.xi_v.data());
+}
+
+void nonlinear_layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_v,
+                            const gc::CRef& eta, const gc::CRef& y, LayerWork& w) {
+  const int nx = m.n_x, lx = m.len(nx), orders = m.order + 1;
+  const double* mx = mu_x.data();
+  if (m.f) {
+    nonlinear_eps_x(m, mx, eta, w);
+  } else {  // eq. 4.9
+    const double tau = m.tau;
+    double* ex = w.eps_x.data();
+    for (int i = 0; i < lx - nx; ++i) ex[i] = mx[i + nx] + mx[i] / tau;
+    for (int i = lx - nx; i < lx; ++i) ex[i] = mx[i] / tau;
+    for (int j = 0; j < nx; ++j) ex[j] -= eta[j] / tau;
+  }
+  for (int i = 0; i < lx; ++i) w.xi_x[i] = m.pi_x[i] * w.eps_x[i];
+  // eps^(0) = a^(0) - g(mu_x^(0)), eps^(k) = a^(k) - (dg/dmu) mu_x^(k) (eq. 2.2, 5.2)
+  const auto map_errors = [&](expr::Evaluator* e, const Eigen::MatrixXd& G, Eigen::VectorXd& g0,
+                              Eigen::MatrixXd& J, const double* a, const Eigen::VectorXd& pi,
+                              Eigen::VectorXd& eps, Eigen::VectorXd& xi) {
+    if (!e) return minus_per_order(G, a, mx, pi.data(), orders, eps.data(), xi.data());
+    evaluate_map(*e, mx, nx, g0, J);
+    minus_per_order(J, a, mx, pi.data(), orders, eps.data(), xi.data());
+    for (Eigen::Index i = 0; i < g0.size(); ++i) {
+      eps[i] = a[i] - g0[i];
+      xi[i] = pi[i] * eps[i];
+    }
+  };
+  if (m.n_y > 0)
+    map_errors(w.g_y ? &*w.g_y : nullptr, m.G_y, w.g_y0, w.J_gy, y.data(), m.pi_y, w.eps_y,
+               w.xi_y);
+  if (m.n_v > 0)
+    map_errors(w.g_v ? &*w.g_v : nullptr, m.G_v, w.g_v0, w.J_gv, mu_v.data(), m.pi_v, w.eps_v,
+               w.xi_v);
 }
 
 namespace {
@@ -403,11 +522,23 @@ void layer_dF_dmu_x(const LayerModel& m, const LayerWork& w, gc::Ref out) {
   const double tau = m.tau;
   const double* xx = w.xi_x.data();
   double* g = out.data();
-  // (D + I/tau)^T xi_x: D^T moves order k-1 up to k, plus xi_x/tau (eq. 4.14)
-  for (int j = 0; j < nx; ++j) g[j] = xx[j] / tau;
-  for (int i = nx; i < lx; ++i) g[i] = xx[i - nx] + xx[i] / tau;
-  if (m.n_y > 0) sub_per_order_transpose(m.G_y, w.xi_y.data(), orders, g);  // d eps_y/d mu_x = -G_y
-  if (m.n_v > 0) sub_per_order_transpose(m.G_v, w.xi_v.data(), orders, g);  // -G_v, eq. 5.5
+  if (m.f) {
+    // (D - I⊗df/dmu)^T xi_x: D^T moves order k-1 up to k (eq. 4.14 with df/dmu for -I/tau)
+    const double* A = w.J_f.data();
+    for (int k = 0; k < orders; ++k)
+      for (int j = 0; j < nx; ++j) {
+        double s = k > 0 ? xx[(k - 1) * nx + j] : 0.0;
+        for (int i = 0; i < nx; ++i) s -= A[j * nx + i] * xx[k * nx + i];
+        g[k * nx + j] = s;
+      }
+  } else {
+    // (D + I/tau)^T xi_x: D^T moves order k-1 up to k, plus xi_x/tau (eq. 4.14)
+    for (int j = 0; j < nx; ++j) g[j] = xx[j] / tau;
+    for (int i = nx; i < lx; ++i) g[i] = xx[i - nx] + xx[i] / tau;
+  }
+  // d eps_y/d mu_x = -G_y (or -dg_y/dmu), eq. 4.14; -G_v (or -dg_v/dmu), eq. 5.5
+  if (m.n_y > 0) sub_per_order_transpose(m.g_y ? w.J_gy : m.G_y, w.xi_y.data(), orders, g);
+  if (m.n_v > 0) sub_per_order_transpose(m.g_v ? w.J_gv : m.G_v, w.xi_v.data(), orders, g);
 }
 
 void layer_dF_dmu_v(const LayerModel& m, const LayerWork& w, const gc::CRef& below, gc::Ref out) {
@@ -436,6 +567,16 @@ void layer_dF_da(const LayerModel& m, const LayerWork& w, gc::Ref out) {
 }
 
 void layer_up(const LayerModel& m, const LayerWork& w, gc::Ref out) {
+  if (m.f) {  // -(df/deta)^T xi_x^(0): d eps_x^(0)/d eta = -df/deta (eq. 5.4)
+    const int nx = m.n_x;
+    const double* B = w.J_f.data() + nx * nx;  // the last n_x columns
+    for (int j = 0; j < nx; ++j) {
+      double s = 0.0;
+      for (int i = 0; i < nx; ++i) s -= B[j * nx + i] * w.xi_x[i];
+      out[j] = s;
+    }
+    return;
+  }
   for (int j = 0; j < m.n_x; ++j)
     out[j] = -w.xi_x[j] / m.tau;  // d eps_x^(0)/d eta = -I/tau, eq. 5.4
 }

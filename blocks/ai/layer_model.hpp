@@ -4,10 +4,13 @@
 // small error/gradient blocks, which take the same parameter names for their part.
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "blocks/ai/generalized.hpp"
+#include "expr/expr.hpp"
 #include "engine/params.hpp"
 #include "engine/registry.hpp"
 
@@ -30,6 +33,10 @@ struct LayerModel {
   Eigen::VectorXd a_min, a_max;      ///< n_a action bounds
   Eigen::VectorXd mu_x0, mu_v0, a0;  ///< initial state (generalized for mu)
   double rate = 0.0;                 ///< Hz; 0 = continuous (CVODE), else forward Euler
+  /// Nonlinear generative model (parameters f, g_y, g_v): expressions of mu (= mu_x^(0))
+  /// and, for f, eta; null = the linear form above (tau, G_y, G_v). Used through
+  /// their Jacobians at mu_x^(0) on the higher orders (docs/active_inference.md).
+  std::shared_ptr<const expr::Program> f, g_y, g_v;
 
   int len(int n) const { return n * (order + 1); }  ///< generalized length
   bool has_dy_dv() const { return dy_dv.size() > 0; }
@@ -64,6 +71,11 @@ std::vector<ParamDoc> model_param_docs(const std::vector<std::string>& names);
 struct LayerWork {
   Eigen::VectorXd eps_x, xi_x, eps_y, xi_y, eps_v, xi_v;  ///< xi = Pi eps
   Eigen::VectorXd dF_dmu_x, dF_dmu_v, dF_da, up;
+  /// The nonlinear model's evaluators, values at mu_x^(0) and Jacobians (set by
+  /// layer_errors): J_f = [df/dmu | df/deta] (n_x x 2 n_x), J_gy = dg_y/dmu, J_gv = dg_v/dmu.
+  std::optional<expr::Evaluator> f, g_y, g_v;
+  Eigen::VectorXd f0, g_y0, g_v0;
+  Eigen::MatrixXd J_f, J_gy, J_gv;
   explicit LayerWork(const LayerModel& m);
 };
 
@@ -71,6 +83,11 @@ struct LayerWork {
 /// `mu_v` and `y` may be empty when the layer has no causal states / observations.
 void layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_v,
                   const gc::CRef& eta, const gc::CRef& y, LayerWork& w);
+
+/// layer_errors for a layer with any of f, g_y, g_v (expressions), local-linear
+/// on the higher orders; also leaves the model's values and Jacobians in `w`.
+void nonlinear_layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_v,
+                            const gc::CRef& eta, const gc::CRef& y, LayerWork& w);
 
 /// F_h = 1/2 sum_i [eps_y^T Pi_y eps_y + eps_x^T Pi_x eps_x + eps_v^T Pi_v eps_v] (eq. 5.1).
 double layer_free_energy(const LayerModel& m, const LayerWork& w);

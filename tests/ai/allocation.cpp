@@ -105,6 +105,20 @@ struct [[maybe_unused]] Counting {
   if (discrete) p.set("rate", num(500));
   return p;
 }
+// The same top layer with a nonlinear model (f, g_y, g_v as expressions).
+[[maybe_unused]] Params nonlinear_top_params(int order) {
+  return make_params(
+      "layer", {{"n_x", num(3)},
+                {"order", num(order)},
+                {"f", Value::strings({"(eta[0] - mu[0]) / 0.5", "-mu[1] * cos(mu[2])",
+                                      "(eta[2] - mu[2]) / 0.5 + 0.1 * sin(mu[0])"})},
+                {"g_y", Value::strings({"mu[2]"})},
+                {"g_v", Value::strings({"(mu[0] - 0.28 * mu[2]) / 0.098",
+                                        "(mu[0] + 0.28 * mu[2]) / 0.098"})},
+                {"c", num(0.05)},
+                {"kappa_v", num(4)},
+                {"dy_dv", mat(Eigen::RowVector2d(-1, 1))}});
+}
 [[maybe_unused]] Params bottom_params(int order, bool discrete) {
   Params p =
       make_params("layer", {{"n_x", num(2)},
@@ -134,8 +148,10 @@ TEST_CASE("a hierarchical layer step allocates nothing on the heap", "[ai][alloc
   }
   std::mt19937 rng(41);
   for (int order : {0, 3, 6}) {
-    for (bool discrete : {false, true}) {
-      Driver top(std::make_unique<Layer>(top_params(order, discrete)));
+    for (int variant = 0; variant < 3; ++variant) {
+      const bool discrete = variant == 1, nonlinear = variant == 2;
+      Driver top(std::make_unique<Layer>(nonlinear ? nonlinear_top_params(order)
+                                                   : top_params(order, discrete)));
       Driver bottom(std::make_unique<Layer>(bottom_params(order, discrete)));
       Driver gen(std::make_unique<Generalizer>(make_params(
                      "generalizer",
@@ -165,7 +181,8 @@ TEST_CASE("a hierarchical layer step allocates nothing on the heap", "[ai][alloc
         }
         n = counter.count();
       }
-      INFO("order " << order << (discrete ? " discrete" : " continuous"));
+      INFO("order " << order << (discrete ? " discrete" : " continuous")
+                    << (nonlinear ? ", nonlinear model" : ""));
       CHECK(n == 0);
     }
   }

@@ -51,6 +51,11 @@ std::vector<Example> examples() {
         {"C", mat({{1, 0}})},
         {"D", mat({{0.5}})}},
        {}},
+      {"expression",
+       {{"dx", Value::strings({"x[1]", "-sin(x[0]) + u[1]"})},
+        {"x0", vec({0.1, 0})},
+        {"y", Value::strings({"x[0] * cos(u[0]) + t", "2^u[2]"})}},
+       {3}},
   };
 }
 
@@ -77,7 +82,7 @@ bool documented(const std::vector<PortDoc>& docs, const std::string& port) {
 TEST_CASE("the generic library registers every block type, documented") {
   const std::set<std::string> expected{"constant", "clock",      "step",       "sine", "gain",
                                        "sum",      "saturation", "selector",   "mux",  "integrator",
-                                       "zoh",      "unit_delay", "state_space"};
+                                       "zoh",      "unit_delay", "state_space", "expression"};
   const auto types = generic().types();
   CHECK(std::set<std::string>(types.begin(), types.end()) == expected);
   for (const auto& [type, entry] : generic().entries()) {
