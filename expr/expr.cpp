@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -194,6 +196,16 @@ struct Compiler {
     const bool folds =
         a.kind == Ref::Kind::constant && (unary(o) || b.kind == Ref::Kind::constant);
     if (folds) return constant(apply(o, a.value, b.value, c));
+    // A subexpression already on the tape (e.g. cos(mu[2]) in two outputs) is reused.
+    const auto same = [](const Ref& x, const Ref& y) {
+      return x.kind == y.kind && x.index == y.index && (x.kind != Ref::Kind::constant ||
+                                                        std::bit_cast<std::uint64_t>(x.value) ==
+                                                            std::bit_cast<std::uint64_t>(y.value));
+    };
+    for (std::size_t i = 0; i < tape.size(); ++i)
+      if (tape[i].op == o && same(tape[i].a, a) && (unary(o) || same(tape[i].b, b)) &&
+          tape[i].c == c)
+        return {Ref::Kind::tape, static_cast<int>(i), 0.0};
     tape.push_back({o, a, b, c});
     return {Ref::Kind::tape, static_cast<int>(tape.size()) - 1, 0.0};
   }

@@ -71,6 +71,7 @@ Expression::Expression(const Params& p) : params_(p) {
   for (const auto& n : input_names_) add_input(n);
   add_output("y", n_y_);
   scratch_ = Vector::Zero(n_x_);
+  y_scratch_ = Vector::Zero(n_y_);
 }
 
 std::vector<expr::Variable> Expression::variables(const std::vector<int>& sizes) const {
@@ -118,9 +119,8 @@ void Expression::derivatives(const Context& c, VecMap dxc) {
 
 void Expression::output_jacobian(const Context& c, Eigen::MatrixXd& J) {
   J.resize(n_y_, y_->program().inputs());
-  Vector y(n_y_);
   load(c, *y_);
-  y_->jacobian(y.data(), J.data(), static_cast<int>(J.rows()));
+  y_->jacobian(y_scratch_.data(), J.data(), static_cast<int>(J.rows()));
 }
 
 void Expression::state_jacobian(const Context& c, Eigen::MatrixXd& J) {

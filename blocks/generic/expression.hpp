@@ -39,7 +39,7 @@ class Expression : public Block {
   std::vector<bool> y_uses_input_;
   Vector x0_;
   std::optional<expr::Evaluator> y_, dx_;
-  Vector scratch_;  // dx values for state_jacobian
+  Vector scratch_, y_scratch_;  // values beside the Jacobians
 };
 
 }  // namespace aidrive

@@ -127,9 +127,12 @@ TEST_CASE("which variables an expression uses is known structurally", "[expr]") 
   CHECK_FALSE(p->uses(2, 1));
 }
 
-TEST_CASE("parameters and constant subexpressions are folded out of the tape", "[expr]") {
+TEST_CASE("parameters and constant subexpressions are folded out of the tape, repeated ones shared",
+          "[expr]") {
   CHECK(compile({"2 * g * tau + sin(0) + 1"})->tape_size() == 0);
   CHECK(compile({"x[0] * (2 * g)"})->tape_size() == 1);
+  // and a repeated subexpression is computed once
+  CHECK(compile({"x[0] * cos(x[2])", "x[1] * cos(x[2])", "cos(x[2])"})->tape_size() == 3);
 }
 
 TEST_CASE("parse errors name the position in the expression", "[expr]") {
