@@ -584,7 +584,10 @@ struct Loader {
             throw;
           }
         }();
-        if (override_where.count(name + "." + key)) v.where = loc;
+        if (override_where.count(name + "." + key)) {
+          v.where = loc;
+          v.item_where.clear();  // positions in the --set text, not in the file
+        }
         if (key.find("seed") != std::string::npos)
           if (const double* d = std::get_if<double>(&v.data))
             out.seeds.emplace_back(name + "." + key, fmt::format("{}", *d));

@@ -224,7 +224,7 @@ struct Compiler {
       vars.push_back(v.scalar ? v.name : fmt::format("{}[i]", v.name));
     std::vector<std::string> params;
     for (const auto& [name, value] : symbols.parameters) params.push_back(name);
-    return fmt::format("variables: {}; parameters: {}",
+    return fmt::format("(variables: {}; parameters: {})",
                        vars.empty() ? std::string("none") : fmt::format("{}", fmt::join(vars, ", ")),
                        params.empty() ? std::string("none (a diagram's params: section)")
                                       : fmt::format("{}", fmt::join(params, ", ")));
@@ -347,7 +347,7 @@ struct Compiler {
     const auto& fs = functions();
     auto f = std::find_if(fs.begin(), fs.end(), [&](const Function& g) { return g.name == fname; });
     if (f == fs.end())
-      fail(at, fmt::format("unknown function '{}'{}; functions: {}", fname,
+      fail(at, fmt::format("unknown function '{}'{} (functions: {})", fname,
                            did_you_mean(fname, function_names()),
                            fmt::join(function_names(), ", ")));
     std::vector<Ref> args;
@@ -408,7 +408,7 @@ struct Compiler {
     const auto& fn = function_names();
     if (std::find(fn.begin(), fn.end(), n) != fn.end())
       fail(at, fmt::format("'{}' is a function: write {}(...)", n, n));
-    fail(at, fmt::format("unknown name '{}'{}; {}", n, did_you_mean(n, known_names()),
+    fail(at, fmt::format("unknown name '{}'{} {}", n, did_you_mean(n, known_names()),
                          known_list()));
   }
 

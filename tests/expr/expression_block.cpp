@@ -140,6 +140,20 @@ wires: [c.out -> e.u]
                                      &where);
   CHECK(where == "<string>:5:17");
   CHECK_THAT(range, Catch::Contains("'u[2]' is out of range: 'u' has 2 elements"));
+  // An expression given by --set is placed at that --set argument.
+  try {
+    load_diagram_string(R"(blocks:
+  c: {type: constant, value: 1}
+  e: {type: expression, y: ["u[0]"]}
+wires: [c.out -> e.u]
+)",
+                        all_blocks(), {{"e.y", R"x(["2 * u[0]", "sinn(u[0])"])x"}});
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.where() == R"x(--set e.y=["2 * u[0]", "sinn(u[0])"])x");
+    CHECK_THAT(e.message(), Catch::Contains("unknown function 'sinn'; did you mean 'sin'?"));
+    CHECK_THAT(e.message(), Catch::Contains("(at character 1 of \"sinn(u[0])\")"));
+  }
   CHECK_THAT(error_of(R"(blocks:
   e: {type: expression, inputs: [u, t], y: ["1"]}
 )"),

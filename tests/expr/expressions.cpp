@@ -180,7 +180,7 @@ TEST_CASE("an unknown name or function is an error with the nearest known name",
   const ParseError name = error_of("(u[0] - x[0]) / tua");
   CHECK(name.position() == 16);
   CHECK_THAT(name.message(), Catch::Contains("unknown name 'tua'; did you mean 'tau'?"));
-  CHECK_THAT(name.message(), Catch::Contains("variables: x[i], u[i], t; parameters: g, tau"));
+  CHECK_THAT(name.message(), Catch::Contains("(variables: x[i], u[i], t; parameters: g, tau)"));
   const ParseError fn = error_of("x[0] * coss(x[1])");
   CHECK(fn.position() == 7);
   CHECK_THAT(fn.message(), Catch::Contains("unknown function 'coss'; did you mean 'cos'?"));
