@@ -206,3 +206,24 @@ wires: [eta.out -> l.prior]
 )"),
              Catch::Contains("give either g_y or G_y"));
 }
+
+TEST_CASE("the pendulum example's layer recovers the angle and the angular velocity from the "
+          "bob's position alone",
+          "[ai][nonlinear]") {
+  std::ifstream in(source_path("examples/nonlinear_pendulum.yaml"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const RunResult r = run_yaml(text, {{"time.duration", "4"}});
+  const auto& t = r.log.t();
+  double theta = 0.0, omega = 0.0, swing = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < 2.0) continue;
+    theta = std::max(theta, std::abs(r.log.column("pendulum.y[0]")[i] -
+                                     r.log.column("belief.mu_x[0]")[i]));
+    omega = std::max(omega, std::abs(r.log.column("pendulum.y[1]")[i] -
+                                     r.log.column("belief.mu_x[1]")[i]));
+    swing = std::max(swing, std::abs(r.log.column("pendulum.y[1]")[i]));
+  }
+  CHECK(swing > 3.0);  // still swinging
+  CHECK(theta < 0.06);
+  CHECK(omega < 0.3);
+}
