@@ -77,6 +77,7 @@ function(aidrive_precompile target)
 endfunction()
 
 add_subdirectory(engine)
+add_subdirectory(expr)
 add_subdirectory(analysis)
 add_subdirectory(blocks)
 add_subdirectory(plant)
