@@ -7,7 +7,7 @@
 # The extension is a shared object: the static libraries it links are compiled as position
 # independent code (-fno-semantic-interposition keeps gcc inlining across their functions as
 # it does in an executable, where -fPIE lets it).
-set(aidrive_python_libs aidrive_engine aidrive_version aidrive_analysis aidrive_generic aidrive_ai
+set(aidrive_python_libs aidrive_engine aidrive_version aidrive_expr aidrive_analysis aidrive_generic aidrive_ai
     aidrive_plant)
 set_target_properties(${aidrive_python_libs} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -28,7 +28,7 @@ target_link_libraries(aidrive_python PRIVATE aidrive_engine aidrive_analysis aid
 # extension with RTLD_GLOBAL.
 target_link_options(aidrive_python PRIVATE
   "LINKER:--whole-archive"
-  $<TARGET_FILE:aidrive_engine> $<TARGET_FILE:aidrive_generic> $<TARGET_FILE:aidrive_ai>
+  $<TARGET_FILE:aidrive_engine> $<TARGET_FILE:aidrive_expr> $<TARGET_FILE:aidrive_generic> $<TARGET_FILE:aidrive_ai>
   $<TARGET_FILE:aidrive_plant> $<TARGET_FILE:aidrive_analysis>
   "LINKER:--no-whole-archive")
 

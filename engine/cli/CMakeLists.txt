@@ -19,6 +19,6 @@ endif()
 set_target_properties(aidrive PROPERTIES ENABLE_EXPORTS ON)
 target_link_options(aidrive PRIVATE
   "LINKER:--whole-archive"
-  $<TARGET_FILE:aidrive_engine> $<TARGET_FILE:aidrive_generic> $<TARGET_FILE:aidrive_ai>
+  $<TARGET_FILE:aidrive_engine> $<TARGET_FILE:aidrive_expr> $<TARGET_FILE:aidrive_generic> $<TARGET_FILE:aidrive_ai>
   $<TARGET_FILE:aidrive_plant> $<TARGET_FILE:aidrive_analysis>
   "LINKER:--no-whole-archive")
