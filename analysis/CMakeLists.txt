@@ -1,5 +1,5 @@
 # Analysis of logs: metrics, figures (gnuplot) and studies (many runs -> report).
 # Depends on the engine only; knows no block type.
-add_library(aidrive_analysis metrics.cpp plot.cpp run_record.cpp study.cpp)
+add_library(aidrive_analysis metrics.cpp plot.cpp run_record.cpp stability.cpp study.cpp)
 target_compile_options(aidrive_analysis PRIVATE ${AIDRIVE_WARNINGS})
 target_link_libraries(aidrive_analysis PUBLIC aidrive_engine aidrive_version PRIVATE yaml-cpp Threads::Threads)

@@ -27,6 +27,15 @@ int Block::add_output(std::string name, int size) {
   return static_cast<int>(outputs_.size()) - 1;
 }
 
+std::string state_segment_name(std::initializer_list<StateSegment> segments, int i) {
+  for (const auto& seg : segments) {
+    if (i < seg.size)
+      return seg.scalar && seg.size == 1 ? seg.name : seg.name + "[" + std::to_string(i) + "]";
+    i -= seg.size;
+  }
+  return {};
+}
+
 std::string PortInfo::unit_of(int i) const {
   if (i >= 0 && i < static_cast<int>(components.size()) && !components[i].unit.empty())
     return components[i].unit;

@@ -28,6 +28,7 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <span>
 #include <string>
@@ -167,6 +168,25 @@ class Block {
   /// Lines to print at the end of a run (e.g. overrun counts); default none.
   virtual std::vector<std::string> report() const { return {}; }
 
+  /// What continuous / discrete state element i holds, for results, logs and
+  /// errors, as a port element is written ("mu_x[5]", "current[1]"); the engine
+  /// puts the block's name in front ("top.mu_x[5]"). "" (the default): the engine
+  /// names it "xc[i]" / "xd[i]". state_segment_name() builds such names.
+  virtual std::string continuous_state_name(int i) const {
+    (void)i;
+    return {};
+  }
+  virtual std::string discrete_state_name(int i) const {
+    (void)i;
+    return {};
+  }
+  /// Discrete state element i holds a count, a flag or an index (a ring's head, "started"),
+  /// not a value on a continuum: analyses that linearise hold it fixed. Default: no.
+  virtual bool discrete_state_is_integer(int i) const {
+    (void)i;
+    return false;
+  }
+
   /// The run's stop request (a signal in the CLI), set by the engine before start().
   void set_stop_flag(const std::atomic<bool>* flag) { stop_flag_ = flag; }
   /// True once a stop was requested: a block that waits in start() (for a link)
@@ -193,6 +213,17 @@ class Block {
   const std::atomic<bool>* stop_flag_ = nullptr;
   HitTrigger* hit_trigger_ = nullptr;
 };
+
+/// One named stretch of a state vector, for Block::continuous_state_name and friends.
+struct StateSegment {
+  std::string name;  ///< "mu_x"; a segment of size 1 without index when `scalar`
+  int size = 0;
+  bool scalar = false;
+};
+
+/// The name of element i of a state laid out as consecutive segments: "mu_x[5]",
+/// "mu_v[0]" (index within its segment), "started" for a scalar one; "" past the end.
+std::string state_segment_name(std::initializer_list<StateSegment> segments, int i);
 
 /// Helper for infer_sizes: if exactly one of a, b is known, copy it to the other.
 inline void same_size(int& a, int& b) {

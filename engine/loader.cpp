@@ -527,6 +527,9 @@ struct Loader {
         p.set(key, std::move(v));
       }
       const YAML::Node& given = b;
+      for (const auto& pd : entry->doc.params)
+        if (pd.name.find("noise") != std::string::npos)
+          out.noise_params.push_back(name + "." + pd.name);
       for (const auto& pd : entry->doc.params)  // seeds left to the block's default
         if (pd.name.find("seed") != std::string::npos && !given[pd.name] && !pd.fallback.empty())
           out.seeds.emplace_back(name + "." + pd.name, pd.fallback);

@@ -43,6 +43,10 @@ struct LoadedDiagram {
   std::string resolved;
   /// Every noise seed: "block.param" -> its value (given, or the block's default).
   std::vector<std::pair<std::string, std::string>> seeds;
+  /// Every noise level: "block.param" of each parameter whose name contains "noise"
+  /// (given or left to the block's default), e.g. "plant.gyro_noise". Analyses that
+  /// need a deterministic run set them to 0.
+  std::vector<std::string> noise_params;
 };
 
 /// A YAML syntax error (yaml-cpp's message at 0-based line, column of `text`)

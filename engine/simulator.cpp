@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <functional>
+#include <numeric>
 #include <thread>
 
 #include "engine/errors.hpp"
@@ -54,6 +55,12 @@ struct Simulator::Impl final : OdeSystem {
   int log_schedule = -1;
   double min_period = 0.0;
   HitTrigger trigger;  // wall clock: blocks release the next hit early
+  // Sources held at their value (Simulator::freeze_sources): skipped in every
+  // output pass, their events ignored.
+  std::vector<char> frozen;
+  // Stepping (Simulator::begin/advance): the instant the run stands before.
+  std::int64_t step_tick = 0;
+  bool step_reinit = false;
 
   // Continuous state.
   Vector xc;
@@ -103,6 +110,7 @@ struct Simulator::Impl final : OdeSystem {
     for (int s : d.order)
       if (run[s].schedule < 0) continuous_order.push_back(s);
     log_schedule = schedules;
+    frozen.assign(n, 0);
     mark_ode_inputs();
     xc = Vector::Zero(d.xc_total);
   }
@@ -276,13 +284,17 @@ struct Simulator::Impl final : OdeSystem {
 
   std::string describe_state(int i) const override {
     for (const auto& slot : d.slots)
-      if (i >= slot.xc_offset && i < slot.xc_offset + slot.xc_size)
-        return fmt::format("block '{}' ({}), state {}", slot.name, slot.type, i - slot.xc_offset);
+      if (i >= slot.xc_offset && i < slot.xc_offset + slot.xc_size) {
+        const std::string name = slot.block->continuous_state_name(i - slot.xc_offset);
+        return fmt::format("block '{}' ({}), state {}{}", slot.name, slot.type, i - slot.xc_offset,
+                           name.empty() ? "" : " (" + name + ")");
+      }
     return fmt::format("state {}", i);
   }
 
   int rhs(double t, const double* x, double* dx) override {
-    for (int s : continuous_order) call_output(s, t, x);
+    for (int s : continuous_order)
+      if (!frozen[s]) call_output(s, t, x);
     for (std::size_t s = 0; s < run.size(); ++s) {
       const auto& slot = d.slots[s];
       if (slot.xc_size == 0) continue;
@@ -328,6 +340,7 @@ struct Simulator::Impl final : OdeSystem {
     for (int s : d.order) {
       auto& r = run[s];
       if (r.schedule >= 0 && !sched[r.schedule].hits(tick)) continue;
+      if (frozen[s]) continue;
       call_output(s, t, xc.data());
       check_outputs(s, t);
       if (r.schedule >= 0) ++stats.sample_hits;
@@ -371,10 +384,103 @@ struct Simulator::Impl final : OdeSystem {
   double next_event(double t) const {
     double ev = std::numeric_limits<double>::infinity();
     for (int s : continuous_order) {
+      if (frozen[s]) continue;
       double e = d.slots[s].block->next_event(t);
       if (e > t) ev = std::min(ev, e);  // an event at or before t is already past
     }
     return ev;
+  }
+
+  // ---- stepping (Simulator::begin/advance_ticks): the hit at step_tick is pending.
+  void begin_stepping() {
+    stats = RunStats{};
+    for (std::size_t s = 0; s < run.size(); ++s) {
+      auto& slot = d.slots[s];
+      slot.block->initial_state(VecMap(xc.data() + slot.xc_offset, slot.xc_size),
+                                VecMap(run[s].xd.data(), slot.xd_size));
+      slot.block->set_stop_flag(nullptr);
+      slot.block->start();
+    }
+    init_solver();
+    step_tick = 0;
+    step_reinit = false;
+  }
+
+  // The first hit of any discrete block after `tick` (the log's schedule is not
+  // stepped through).
+  std::int64_t next_block_hit(std::int64_t tick) const {
+    std::int64_t next = std::numeric_limits<std::int64_t>::max();
+    const auto& sched = timebase->schedules();
+    for (int i = 0; i < log_schedule; ++i) next = std::min(next, sched[i].next_after(tick));
+    return next;
+  }
+
+  void advance_ticks(std::int64_t ticks) {
+    const std::int64_t end = step_tick + std::max<std::int64_t>(ticks, 1);
+    while (step_tick < end) {
+      if (process_tick(step_tick, false)) step_reinit = true;
+      const std::int64_t next = std::min(next_block_hit(step_tick), end);
+      const double t1 = timebase->seconds(next);
+      double t = timebase->seconds(step_tick);
+      bool whole = true;
+      while (t < t1) {
+        const double ev = next_event(t);
+        const double stop = std::min(ev, t1);
+        integrate(t, stop, step_reinit,
+                  whole && stop == t1 ? timebase->seconds(next - step_tick) : stop - t);
+        step_reinit = ev <= t1;
+        whole = false;
+        t = stop;
+      }
+      step_tick = next;
+      stats.t_end = t1;
+    }
+    check_states(timebase->seconds(step_tick));
+  }
+
+  bool hits_now(int s) const {
+    return run[s].schedule >= 0 && timebase->schedules()[run[s].schedule].hits(step_tick);
+  }
+
+  std::string state_name(int s, bool continuous, int i) const {
+    const Block& b = *d.slots[s].block;
+    std::string name = continuous ? b.continuous_state_name(i) : b.discrete_state_name(i);
+    if (name.empty()) name = fmt::format("{}[{}]", continuous ? "xc" : "xd", i);
+    return d.slots[s].name + "." + name;
+  }
+
+  std::vector<StateElement> layout() const {
+    std::vector<StateElement> out;
+    using K = StateElement::Kind;
+    for (std::size_t s = 0; s < run.size(); ++s)
+      for (int i = 0; i < d.slots[s].xc_size; ++i)
+        out.push_back({K::continuous, static_cast<int>(s), -1, i,
+                       state_name(static_cast<int>(s), true, i), false});
+    for (std::size_t s = 0; s < run.size(); ++s)
+      for (int i = 0; i < d.slots[s].xd_size; ++i)
+        out.push_back({K::discrete, static_cast<int>(s), -1, i,
+                       state_name(static_cast<int>(s), false, i),
+                       d.slots[s].block->discrete_state_is_integer(i)});
+    for (std::size_t s = 0; s < run.size(); ++s) {
+      if (run[s].schedule < 0 || hits_now(static_cast<int>(s))) continue;
+      for (std::size_t p = 0; p < run[s].y.size(); ++p)
+        for (int i = 0; i < run[s].y[p].size(); ++i)
+          out.push_back({K::held, static_cast<int>(s), static_cast<int>(p), i,
+                         fmt::format("{}.{}[{}] (held)", d.slots[s].name,
+                                     d.slots[s].block->outputs()[p].name, i),
+                         false});
+    }
+    return out;
+  }
+
+  double& element(const StateElement& e) {
+    const int s = e.slot;
+    switch (e.kind) {
+      case StateElement::Kind::continuous: return xc[d.slots[s].xc_offset + e.index];
+      case StateElement::Kind::discrete: return run[s].xd[e.index];
+      case StateElement::Kind::held: break;
+    }
+    return run[s].y[e.port][e.index];
   }
 };
 
@@ -570,6 +676,142 @@ const Vector& Simulator::output(const std::string& ref) const {
   PortRef r = impl_->d.find_output(ref);
   if (r.slot < 0) throw InputError(fmt::format("no output '{}'", ref));
   return impl_->run[r.slot].y[r.port];
+}
+
+void Simulator::begin() {
+  impl_->begin_stepping();
+}
+
+void Simulator::advance_ticks(std::int64_t ticks) {
+  impl_->advance_ticks(ticks);
+}
+
+void Simulator::advance(double duration) {
+  const double ticks = duration * static_cast<double>(impl_->timebase->ticks_per_second());
+  const double nearest = std::round(ticks);
+  // A duration that is a whole number of ticks up to rounding is that number.
+  advance_ticks(static_cast<std::int64_t>(
+      std::abs(ticks - nearest) <= 1e-9 * std::max(1.0, nearest) ? nearest : std::floor(ticks)));
+}
+
+void Simulator::end(bool normal) {
+  auto& I = *impl_;
+  if (I.solver) I.solver->collect_counters();
+  for (auto& slot : I.d.slots) {
+    try {
+      slot.block->finish(normal);
+    } catch (...) {
+    }
+  }
+}
+
+double Simulator::time() const {
+  return impl_->timebase->seconds(impl_->step_tick);
+}
+
+std::int64_t Simulator::tick() const {
+  return impl_->step_tick;
+}
+
+Snapshot Simulator::snapshot() const {
+  const auto& I = *impl_;
+  Snapshot s;
+  s.tick = I.step_tick;
+  s.t = time();
+  s.xc = I.xc;
+  for (const auto& r : I.run) {
+    s.xd.push_back(r.xd);
+    s.held.push_back(r.schedule >= 0 ? r.y : std::vector<Vector>{});
+    s.seen.push_back(r.held);
+  }
+  return s;
+}
+
+void Simulator::restore(const Snapshot& s) {
+  auto& I = *impl_;
+  if (s.xc.size() != I.xc.size() || s.xd.size() != I.run.size())
+    throw RuntimeError("restore: the snapshot is of another diagram");
+  I.step_tick = s.tick;
+  I.xc = s.xc;
+  for (std::size_t i = 0; i < I.run.size(); ++i) {
+    I.run[i].xd = s.xd[i];
+    if (I.run[i].schedule >= 0) I.run[i].y = s.held[i];
+    I.run[i].held = s.seen[i];
+  }
+  I.step_reinit = true;  // the solver's history belongs to another trajectory
+}
+
+void Simulator::freeze_sources() {
+  auto& I = *impl_;
+  const double t = time();
+  I.t_major = t;
+  for (std::size_t s = 0; s < I.run.size(); ++s) {
+    const auto& slot = I.d.slots[s];
+    if (!slot.sources.empty() || slot.xc_size > 0 || slot.xd_size > 0 || I.frozen[s]) continue;
+    I.call_output(static_cast<int>(s), t, I.xc.data());
+    I.frozen[s] = 1;
+  }
+  I.step_reinit = true;
+}
+
+std::vector<std::string> Simulator::frozen_sources() const {
+  std::vector<std::string> names;
+  for (std::size_t s = 0; s < impl_->run.size(); ++s)
+    if (impl_->frozen[s]) names.push_back(impl_->d.slots[s].name);
+  return names;
+}
+
+std::int64_t Simulator::hyperperiod_ticks() const {
+  const auto& I = *impl_;
+  std::int64_t p = 0;
+  const auto& sched = I.timebase->schedules();
+  for (int i = 0; i < I.log_schedule; ++i) p = p == 0 ? sched[i].period : std::lcm(p, sched[i].period);
+  return p;
+}
+
+double Simulator::hyperperiod() const {
+  return impl_->timebase->seconds(hyperperiod_ticks());
+}
+
+std::vector<StateElement> Simulator::state_layout() const {
+  return impl_->layout();
+}
+
+Vector Simulator::state_vector() const {
+  const auto elements = impl_->layout();
+  Vector x(static_cast<Eigen::Index>(elements.size()));
+  for (std::size_t i = 0; i < elements.size(); ++i) x[i] = impl_->element(elements[i]);
+  return x;
+}
+
+void Simulator::set_state_vector(const Vector& x) {
+  auto& I = *impl_;
+  const auto elements = I.layout();
+  if (x.size() != static_cast<Eigen::Index>(elements.size()))
+    throw RuntimeError(fmt::format("set_state_vector: {} values for {} states", x.size(),
+                                   elements.size()));
+  for (std::size_t i = 0; i < elements.size(); ++i) I.element(elements[i]) = x[i];
+  for (auto& r : I.run)
+    if (r.feeds_ode) r.held = r.y;
+  I.step_reinit = true;
+}
+
+std::string Simulator::continuous_state_name(int i) const {
+  for (std::size_t s = 0; s < impl_->run.size(); ++s) {
+    const auto& slot = impl_->d.slots[s];
+    if (i >= slot.xc_offset && i < slot.xc_offset + slot.xc_size)
+      return impl_->state_name(static_cast<int>(s), true, i - slot.xc_offset);
+  }
+  return fmt::format("xc[{}]", i);
+}
+
+void Simulator::continuous_derivatives(const Vector& x, Vector& dx) {
+  auto& I = *impl_;
+  if (x.size() != I.xc.size()) throw RuntimeError("continuous_derivatives: wrong state size");
+  dx.resize(x.size());
+  const double t = time();
+  I.t_major = t;
+  if (I.rhs(t, x.data(), dx.data()) != 0) throw RuntimeError(I.bad_derivative);
 }
 
 }  // namespace aidrive

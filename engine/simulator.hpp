@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -83,6 +84,33 @@ struct RunStats {
   std::vector<std::string> reports;  ///< block reports
 };
 
+/// The full state of a run at a sample instant t (tick `tick` of the exact time
+/// base), before the hit at t is processed: continuous states, every block's
+/// discrete state, and the outputs discrete blocks hold from their last hit
+/// (and what the solver last saw of them). Restoring it and continuing gives
+/// the trajectory of the run that was not stopped (exactly under fixed-step
+/// solvers; under CVODE and ARKODE to their tolerance, as the restore restarts
+/// the solver). A block's private state (a noise generator) is not in it.
+struct Snapshot {
+  std::int64_t tick = 0;
+  double t = 0.0;
+  Vector xc;
+  std::vector<Vector> xd;                 ///< per slot
+  std::vector<std::vector<Vector>> held;  ///< per slot: its held outputs (discrete blocks)
+  std::vector<std::vector<Vector>> seen;  ///< per slot: the held outputs the solver last saw
+};
+
+/// One element of the flat state vector of Simulator::state_vector().
+struct StateElement {
+  enum class Kind { continuous, discrete, held };
+  Kind kind = Kind::continuous;
+  int slot = -1;
+  int port = -1;   ///< held outputs: the output port
+  int index = 0;   ///< within the block's xc, xd or the port
+  std::string name;  ///< "top.mu_x[5]", "plant/chassis.omega", "gen_enc.out[3] (held)"
+  bool integer = false;  ///< a count, flag or index (Block::discrete_state_is_integer)
+};
+
 class Simulator {
  public:
   Simulator(Diagram& diagram, SimOptions options);
@@ -102,6 +130,45 @@ class Simulator {
 
   /// Current value of an output (after run(): its last value).
   const Vector& output(const std::string& ref) const;
+
+  // ---- Stepping, for analyses (engine/stability uses it). No log, no wall clock.
+  /// Initial state and every block's start(); the run then stands before the hit at t = 0.
+  void begin();
+  /// Continues to the sample instant `duration` after the current one (rounded down
+  /// to the time base; at least one tick), stopping before that instant's hit.
+  /// Throws DivergenceError / RuntimeError as run() does.
+  void advance(double duration);
+  /// As advance, by a whole number of ticks of the time base.
+  void advance_ticks(std::int64_t ticks);
+  /// Every block's finish(normal); begin() may then start again.
+  void end(bool normal = true);
+  /// The current instant (s) and its tick.
+  double time() const;
+  std::int64_t tick() const;
+  Snapshot snapshot() const;
+  void restore(const Snapshot& s);
+  /// From now on, every source (a block without inputs and without state: a step,
+  /// a sine, a clock, a constant) holds the outputs it has at the current instant,
+  /// and its events are ignored.
+  void freeze_sources();
+  /// Names of the blocks freeze_sources() froze.
+  std::vector<std::string> frozen_sources() const;
+  /// The least common period of all discrete blocks' sample times (s; 0 without
+  /// any), and the same in ticks of the time base.
+  double hyperperiod() const;
+  std::int64_t hyperperiod_ticks() const;
+  /// The state as one vector at the current instant: every continuous state, every
+  /// discrete state, and the held outputs of discrete blocks that do not hit at this
+  /// instant (those that hit recompute theirs before anything reads them).
+  std::vector<StateElement> state_layout() const;
+  Vector state_vector() const;
+  /// Writes a vector laid out as state_layout() into the state (restarts the solver).
+  void set_state_vector(const Vector& x);
+  /// The name of continuous state i ("plant/drivetrain.motor_speed[0]").
+  std::string continuous_state_name(int i) const;
+  /// The derivatives of the continuous state `x` at the current instant, with the
+  /// discrete blocks' outputs held (the right-hand side the solver integrates).
+  void continuous_derivatives(const Vector& x, Vector& dx);
 
  private:
   struct Impl;

@@ -29,6 +29,10 @@ class Drivetrain : public Block {
   void infer_sizes(std::vector<int>& in, std::vector<int>& out) const override;
   void configure(const std::vector<int>& in, const std::vector<int>& out) override;
   int continuous_state_size() const override { return 4 * n_; }
+  std::string continuous_state_name(int i) const override {
+    return state_segment_name(
+        {{"motor_speed", n_}, {"wheel_speed", n_}, {"twist", n_}, {"wheel_angle", n_}}, i);
+  }
   bool feedthrough(int, int) const override { return false; }
   void output(const Context& c, std::span<Vector> y) override;
   void derivatives(const Context& c, VecMap dxc) override;

@@ -26,6 +26,14 @@ class Encoder : public Block {
   void start() override;
   void output(const Context& c, std::span<Vector> y) override;
   void update(const Context& c, VecMap xd_next) override;
+  std::string discrete_state_name(int i) const override {
+    return state_segment_name(
+        {{"last_counts", n_}, {"ring", latency_ * n_}, {"head", latency_ > 0 ? 1 : 0, true}}, i);
+  }
+  /// Counts are integers (floor of the angle); the ring's head is an index.
+  bool discrete_state_is_integer(int i) const override {
+    return i < n_ || i == n_ + latency_ * n_;
+  }
 
  private:
   double counts(double angle) const;

@@ -24,6 +24,10 @@ class McuPid : public Block {
   int discrete_state_size() const override { return 2 * n_ + 1; }
   void output(const Context& c, std::span<Vector> y) override;
   void update(const Context& c, VecMap xd_next) override;
+  std::string discrete_state_name(int i) const override {
+    return state_segment_name({{"integral", n_}, {"last_speed", n_}, {"started", 1, true}}, i);
+  }
+  bool discrete_state_is_integer(int i) const override { return i == 2 * n_; }
 
  private:
   double unsaturated(const Context& c, int j) const;  ///< u_k of channel j

@@ -18,6 +18,10 @@ class PlanarChassis : public Block {
   static BlockDoc doc();
 
   int continuous_state_size() const override { return 6; }
+  std::string continuous_state_name(int i) const override {
+    static const char* const names[] = {"x", "y", "psi", "v_x", "v_y", "omega"};
+    return i >= 0 && i < 6 ? names[i] : "";
+  }
   bool feedthrough(int, int) const override { return false; }
   void output(const Context& c, std::span<Vector> y) override;
   void derivatives(const Context& c, VecMap dxc) override;

@@ -34,6 +34,10 @@ class WheelContact : public Block {
 
   void configure(const std::vector<int>& in, const std::vector<int>& out) override;
   int continuous_state_size() const override { return 2 * wheels(); }
+  /// [z_x, z_y] per wheel: "z_x[0]", "z_y[0]", "z_x[1]", ...
+  std::string continuous_state_name(int i) const override {
+    return (i % 2 == 0 ? "z_x[" : "z_y[") + std::to_string(i / 2) + "]";
+  }
   bool feedthrough(int out, int in) const override;
   void output(const Context& c, std::span<Vector> y) override;
   void derivatives(const Context& c, VecMap dxc) override;

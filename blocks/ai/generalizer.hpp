@@ -26,6 +26,12 @@ class Generalizer : public Block {
   int discrete_state_size() const override { return n_ * order_ + 1; }
   void output(const Context& c, std::span<Vector> y) override;
   void update(const Context& c, VecMap xd_next) override;
+  /// [past (n order): the previous samples (window) or orders 0..p-1 of the last y~
+  /// (recursive), started (1)].
+  std::string discrete_state_name(int i) const override {
+    return state_segment_name({{"past", n_ * order_}, {"started", 1, true}}, i);
+  }
+  bool discrete_state_is_integer(int i) const override { return i == n_ * order_; }
 
  private:
   void fill_history(const Context& c);  ///< the operand of E (or Q) at this sample

@@ -21,11 +21,17 @@ class Layer : public Block {
   void output(const Context& c, std::span<Vector> y) override;
   void derivatives(const Context& c, VecMap dxc) override;
   void update(const Context& c, VecMap xd_next) override;
+  /// [mu_x~, mu_v~, a], named as the outputs that carry them: "mu_x[5]", "mu_v[0]", "a[1]".
+  std::string continuous_state_name(int i) const override { return state_name(i); }
+  std::string discrete_state_name(int i) const override { return state_name(i); }
 
   const LayerModel& model() const { return m_; }
 
  private:
   bool discrete() const { return m_.rate > 0; }
+  std::string state_name(int i) const {
+    return state_segment_name({{"mu_x", m_.len(m_.n_x)}, {"mu_v", m_.len(m_.n_v)}, {"a", m_.n_a}}, i);
+  }
   const ConstVecMap& state(const Context& c) const { return discrete() ? c.xd : c.xc; }
   const Vector& input_or_empty(const Context& c, int index) const {
     return index >= 0 ? c.u(static_cast<std::size_t>(index)) : empty_;

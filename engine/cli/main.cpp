@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <set>
 #include <optional>
 #include <thread>
@@ -18,6 +19,7 @@
 
 #include "analysis/plot.hpp"
 #include "analysis/run_record.hpp"
+#include "analysis/stability.hpp"
 #include "analysis/study.hpp"
 #include "blocks/ai/register.hpp"
 #include "blocks/generic/register.hpp"
@@ -408,6 +410,21 @@ int cmd_study(const std::string& file, const std::vector<std::string>& sets,
   return 0;
 }
 
+int cmd_stability(const std::string& file, const std::vector<std::string>& sets,
+                  const std::vector<std::string>& plugins, double at, bool json,
+                  const std::string& figure, int max_modes) {
+  Registry registry = make_registry(plugins, file);
+  StabilityOptions options;
+  options.at = at;
+  const StabilityResult r = analyse_stability(file, registry, parse_overrides(sets), options);
+  std::cout << (json ? stability_json(r) : stability_text(r, max_modes));
+  if (!figure.empty()) {
+    plot_stability_spectrum(r, figure);
+    if (!json) std::cout << "figure: " << figure << "\n";
+  }
+  return 0;
+}
+
 /// The exit code, honouring a block's request to skip static teardown
 /// (engine/process_exit.hpp): the log is closed by now (cmd_run's scope).
 int end_program(int code) {
@@ -513,6 +530,32 @@ int main(int argc, char** argv) {
   study->add_flag("--no-figures", no_figures, "skip the figures");
   study->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
 
+  double at = std::numeric_limits<double>::quiet_NaN();
+  bool json = false;
+  std::string figure;
+  int max_modes = 10;
+  auto* stability = app.add_subcommand(
+      "stability",
+      "Linearise a diagram at time T of a deterministic run (every noise parameter 0, "
+      "sources frozen at their value at T): eigenvalues of the continuous Jacobian, or, "
+      "with discrete blocks, Floquet multipliers of the full state over the hyperperiod; "
+      "prints the verdict and the least stable modes with the states that carry them. "
+      "Exit 0 stable or not, 1 when the run to T fails (diverges), 2 bad input");
+  stability->add_option("file", file, "diagram file (YAML)")->required();
+  stability->add_option("--set", sets, "override a value, as for run")->take_all();
+  stability->add_option("--at", at,
+                        "the operating time T in s (default: time.duration); rounded down "
+                        "to the diagram's time base");
+  stability->add_flag("--json", json,
+                      "print JSON instead: stable, growth_rate (the largest, 1/s), period (s; "
+                      "0 for continuous eigenvalues), at, fixed_point, drift, modes [{growth_rate, "
+                      "frequency_hz, damping_ratio, eigenvalue, states [{name, weight}]}]");
+  stability->add_option("--figure", figure,
+                        "also draw the spectrum (.png, .svg, .pdf; gnuplot): eigenvalues in the "
+                        "complex plane, or multipliers with the unit circle");
+  stability->add_option("--modes", max_modes, "how many modes to list (default 10)");
+  stability->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -533,6 +576,7 @@ int main(int argc, char** argv) {
     if (*blocks) code = cmd_blocks(only, plugins);
     if (*plot) code = cmd_plot(logs, signals, labels, plot_x, out_dir, title);
     if (*study) code = cmd_study(file, sets, plugins, jobs, only_run, no_figures);
+    if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes);
   } catch (const InputError& e) {
     std::cerr << "aidrive: error: " << e.what() << "\n";
     code = 2;

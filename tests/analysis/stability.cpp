@@ -1,0 +1,184 @@
+// aidrive stability (analysis/stability.*): eigenvalues and Floquet multipliers
+// against closed forms, and the engine's snapshot it rests on.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <numbers>
+
+#include "analysis/stability.hpp"
+#include "tests/support/sim_helpers.hpp"
+
+using namespace aidrive;
+using aidrive::test::all_blocks;
+
+namespace {
+
+StabilityResult analyse(const std::string& yaml, double at,
+                        const std::vector<Override>& overrides = {}) {
+  LoadedDiagram d = load_diagram_string(yaml, all_blocks(), overrides);
+  StabilityOptions o;
+  o.at = at;
+  return analyse_stability(d, o);
+}
+
+// x' = A x with the example's oscillator: omega^2 = 4, damping 0.4.
+const char* const kOscillator = R"(
+diagram: oscillator
+time: {duration: 1.0}
+blocks:
+  force: {type: step, time: 0.5, before: 0, after: 1}
+  plant: {type: state_space, A: [[0, 1], [-4, -0.4]], B: [[0], [1]], C: [[1, 0]], initial: [1, 0]}
+wires: [force.out -> plant.in]
+)";
+
+// x_{k+1} = x_k + h u_k with u = -k x: the multiplier 1 - k h (h = 0.1 s).
+std::string integrator_loop(double k) {
+  return R"(
+diagram: integrator_loop
+time: {duration: 1.0}
+blocks:
+  x: {type: integrator, rate: 10, initial: [1]}
+  k: {type: gain, k: )" +
+         std::to_string(-k) + R"(}
+wires: [x.out -> k.in, k.out -> x.in]
+)";
+}
+
+// x' = -x + u under u = -K x sampled and held at 10 Hz.
+std::string zoh_loop(double K) {
+  return R"(
+diagram: zoh_loop
+time: {duration: 1.0}
+blocks:
+  plant: {type: state_space, A: [[-1]], B: [[1]], C: [[1]], initial: [1]}
+  sample: {type: zoh, rate: 10}
+  control: {type: gain, k: )" +
+         std::to_string(-K) + R"(}
+wires: [plant.out -> sample.in, sample.out -> control.in, control.out -> plant.in]
+)";
+}
+
+// x' = a x + u; z integrates -x at 20 Hz (discrete integrator); u = K z held at 10 Hz.
+const char* const kTwoRate = R"(
+diagram: two_rate
+time: {duration: 1.0}
+blocks:
+  plant: {type: state_space, A: [[-0.5]], B: [[1]], C: [[1]], initial: [1]}
+  minus: {type: gain, k: -1}
+  z: {type: integrator, rate: 20, initial: 0}
+  K: {type: gain, k: 2}
+  hold: {type: zoh, rate: 10}
+wires: [plant.out -> minus.in, minus.out -> z.in, z.out -> K.in, K.out -> hold.in, hold.out -> plant.in]
+)";
+
+}  // namespace
+
+TEST_CASE("the eigenvalues of a damped oscillator are -0.2 +- 1.99i, named by its states") {
+  const StabilityResult r = analyse(kOscillator, 1.0);
+  CHECK(r.period == 0.0);
+  REQUIRE(r.modes.size() == 1);  // one complex pair, listed once
+  const double omega_d = std::sqrt(4 - 0.04);
+  CHECK(r.modes[0].growth_rate == Approx(-0.2).epsilon(1e-6));
+  CHECK(r.modes[0].frequency_hz == Approx(omega_d / (2 * std::numbers::pi)).epsilon(1e-6));
+  CHECK(r.modes[0].damping_ratio == Approx(0.1).epsilon(1e-5));
+  CHECK(r.stable);
+  CHECK(r.frozen_sources == std::vector<std::string>{"force"});
+  CHECK_FALSE(r.fixed_point);  // released from x = 1 at t = 1 s, it still swings
+  REQUIRE(r.modes[0].states.size() == 2);
+  CHECK((r.modes[0].states[0].name == "plant.xc[0]" || r.modes[0].states[0].name == "plant.xc[1]"));
+}
+
+TEST_CASE("a discrete integrator loop has the multiplier 1 - k h") {
+  const StabilityResult stable = analyse(integrator_loop(5), 0.3);
+  CHECK(stable.period == Approx(0.1));
+  REQUIRE(stable.modes.size() == 1);
+  CHECK(stable.modes[0].eigenvalue.real() == Approx(0.5).epsilon(1e-7));
+  CHECK(stable.modes[0].growth_rate == Approx(std::log(0.5) / 0.1).epsilon(1e-6));
+  CHECK(stable.stable);
+  CHECK(stable.modes[0].states[0].name == "x.xd[0]");
+
+  const StabilityResult unstable = analyse(integrator_loop(25), 0.3);  // mu = -1.5
+  REQUIRE(unstable.modes.size() == 1);
+  CHECK(unstable.modes[0].eigenvalue.real() == Approx(-1.5).epsilon(1e-7));
+  CHECK(unstable.growth_rate == Approx(std::log(1.5) / 0.1).epsilon(1e-6));
+  CHECK(unstable.modes[0].frequency_hz == Approx(5.0));  // sign flip each sample: Nyquist
+  CHECK_FALSE(unstable.stable);
+}
+
+TEST_CASE("a continuous plant under a held discrete controller has the exact discretisation's multiplier") {
+  const double h = 0.1, phi = std::exp(-h), gamma = 1 - std::exp(-h);
+  for (double K : {5.0, 30.0}) {
+    const StabilityResult r = analyse(zoh_loop(K), 0.5);
+    REQUIRE(r.modes.size() == 1);
+    CHECK(r.modes[0].eigenvalue.real() == Approx(phi - gamma * K).epsilon(1e-6));
+    CHECK(r.stable == (std::abs(phi - gamma * K) < 1));
+  }
+}
+
+TEST_CASE("a two-rate loop's multipliers are those of its period map composed by hand") {
+  const StabilityResult r = analyse(kTwoRate, 0.4);
+  CHECK(r.period == Approx(0.1));  // 20 and 10 Hz
+  // Over 0.1 s: u = K z0 held; z steps twice at h1 = 0.05 on x(0) and x(0.05).
+  const double a = -0.5, K = 2, h1 = 0.05;
+  const double phi = std::exp(a * h1), gamma = (phi - 1) / a;
+  Eigen::Matrix2d M;
+  M << phi * phi, gamma * K * (phi + 1),  // x(0.1)
+      -h1 * (1 + phi), 1 - h1 * gamma * K;  // z(0.1)
+  Eigen::EigenSolver<Eigen::Matrix2d> es(M);
+  std::vector<double> expected{std::abs(es.eigenvalues()[0]), std::abs(es.eigenvalues()[1])};
+  std::sort(expected.begin(), expected.end());
+  std::vector<double> got;
+  for (const auto& m : r.modes) {
+    got.push_back(std::abs(m.eigenvalue));
+    if (m.eigenvalue.imag() != 0) got.push_back(std::abs(m.eigenvalue));
+  }
+  std::sort(got.begin(), got.end());
+  REQUIRE(got.size() == 2);
+  CHECK(got[0] == Approx(expected[0]).epsilon(1e-6));
+  CHECK(got[1] == Approx(expected[1]).epsilon(1e-6));
+  CHECK(r.modes[0].eigenvalue.imag() == Approx(std::abs(es.eigenvalues()[0].imag())).margin(1e-6));
+}
+
+TEST_CASE("a run continued from a snapshot follows the run that was not stopped") {
+  // Euler: the continuation is exact. A restored, unchanged snapshot continues the same.
+  const std::string yaml = std::string(kTwoRate) + "\n";
+  LoadedDiagram a = load_diagram_string(yaml, all_blocks(), {{"time.solver", "euler"}, {"time.step", "0.001"}});
+  LoadedDiagram b = load_diagram_string(yaml, all_blocks(), {{"time.solver", "euler"}, {"time.step", "0.001"}});
+  Simulator straight(*a.diagram, a.time), stopped(*b.diagram, b.time);
+  straight.begin();
+  straight.advance(0.7);
+  stopped.begin();
+  stopped.advance(0.35);
+  const Snapshot s = stopped.snapshot();
+  stopped.advance(0.2);  // wander off, then come back
+  stopped.restore(s);
+  stopped.advance(0.35);
+  CHECK(stopped.time() == straight.time());
+  const Vector x = straight.state_vector(), y = stopped.state_vector();
+  REQUIRE(x.size() == y.size());
+  CHECK((x - y).cwiseAbs().maxCoeff() <= 1e-14 * x.cwiseAbs().maxCoeff());
+  straight.end();
+  stopped.end();
+}
+
+TEST_CASE("state names come from the blocks: the layer's beliefs, the plant's physical states") {
+  LoadedDiagram d = load_diagram_file(aidrive::test::source_path("diagrams/hierarchical.yaml"),
+                                      all_blocks(), {{"time.duration", "0.1"}});
+  Simulator sim(*d.diagram, d.time);
+  sim.begin();
+  std::vector<std::string> names;
+  for (const auto& e : sim.state_layout()) names.push_back(e.name);
+  auto has = [&](const std::string& n) {
+    return std::find(names.begin(), names.end(), n) != names.end();
+  };
+  CHECK(has("top.mu_x[5]"));
+  CHECK(has("top.mu_v[0]"));
+  CHECK(has("bottom.a[1]"));
+  CHECK(has("plant/drivetrain.motor_speed[0]"));
+  CHECK(has("plant/chassis.omega"));
+  CHECK(has("gen_enc.started"));
+  for (const auto& e : sim.state_layout())
+    if (e.name == "gen_enc.started") CHECK(e.integer);
+  sim.end();
+}

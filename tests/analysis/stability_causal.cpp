@@ -1,0 +1,52 @@
+// aidrive stability on the thesis' causal-state tuning (docs/results/tuning_causal.md):
+// the hierarchical controller on the box, no sensor noise, the top's c and kappa_v
+// varied. The 500 Hz Euler loop diverged from kappa_v = 10 with c = 1 and from 80
+// with c = 0.1; continuous beliefs never did. The analysis must say so from the
+// operating point at rest, before the command step at 1 s.
+#include <catch2/catch.hpp>
+
+#include "analysis/stability.hpp"
+#include "tests/support/sim_helpers.hpp"
+
+using namespace aidrive;
+
+namespace {
+
+StabilityResult causal(double c, double kappa_v, bool continuous, double at = 0.5) {
+  std::vector<Override> o{{"plant.on_box", "true"},
+                          {"top.c", std::to_string(c)},
+                          {"top.kappa_v", std::to_string(kappa_v)}};
+  if (continuous) {
+    o.push_back({"top.include", "tuning/loop_continuous.yaml"});
+    o.push_back({"bottom.include", "tuning/loop_continuous.yaml"});
+  }
+  StabilityOptions opt;
+  opt.at = at;
+  return analyse_stability(aidrive::test::source_path("diagrams/hierarchical.yaml"),
+                           aidrive::test::all_blocks(), o, opt);
+}
+
+}  // namespace
+
+TEST_CASE("the 500 Hz loop with c = 1 is stable at kappa_v = 9 and unstable at 10") {
+  const StabilityResult nine = causal(1, 9, false), ten = causal(1, 10, false);
+  CHECK(nine.period == Approx(0.1));  // 20, 70, 500 Hz
+  CHECK(nine.stable);
+  CHECK_FALSE(ten.stable);
+  // The noise was turned off and the command frozen at rest.
+  CHECK(std::find(ten.noise_off.begin(), ten.noise_off.end(), "plant.gyro_noise") !=
+        ten.noise_off.end());
+  CHECK(ten.frozen_sources == std::vector<std::string>{"cmd"});
+  CHECK(ten.fixed_point);
+}
+
+TEST_CASE("the 500 Hz loop with c = 0.1 is stable at kappa_v = 70 and unstable at 80") {
+  CHECK(causal(0.1, 70, false).stable);
+  CHECK_FALSE(causal(0.1, 80, false).stable);
+}
+
+TEST_CASE("continuous beliefs with c = 1 are stable even at kappa_v = 1000") {
+  const StabilityResult r = causal(1, 1000, true);
+  CHECK(r.period == Approx(0.1));  // the sensors and generalizers still sample at 20 and 70 Hz
+  CHECK(r.stable);
+}
