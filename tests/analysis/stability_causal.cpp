@@ -50,3 +50,35 @@ TEST_CASE("continuous beliefs with c = 1 are stable even at kappa_v = 1000") {
   CHECK(r.period == Approx(0.1));  // the sensors and generalizers still sample at 20 and 70 Hz
   CHECK(r.stable);
 }
+
+TEST_CASE("the predicted growth rate of the kappa_v = 10 loop matches a long simulated run to 20 %") {
+  const std::vector<Override> o{{"plant.on_box", "true"}, {"top.c", "1"}, {"top.kappa_v", "10"}};
+  const std::string path = aidrive::test::source_path("diagrams/hierarchical.yaml");
+  StabilityOptions opt;
+  opt.at = 0.5;
+  const StabilityResult r = analyse_stability(path, aidrive::test::all_blocks(), o, opt);
+  REQUIRE(r.growth_rate > 1);
+  // The same operating point (noise off, the command frozen at rest), nudged and
+  // simulated for 0.25 s without any linearisation: the deviation's growth.
+  std::vector<Override> quiet = o;
+  for (const auto& p : r.noise_off) quiet.push_back({p, "0"});
+  LoadedDiagram d = load_diagram_file(path, aidrive::test::all_blocks(), quiet);
+  Simulator sim(*d.diagram, d.time);
+  sim.begin();
+  sim.advance(0.5);
+  sim.freeze_sources();
+  const Vector rest = sim.state_vector();
+  Vector nudged = rest;
+  const auto layout = sim.state_layout();
+  for (std::size_t i = 0; i < layout.size(); ++i)
+    if (layout[i].name == "top.mu_v[1]") nudged[static_cast<Eigen::Index>(i)] += 1e-12;
+  sim.set_state_vector(nudged);
+  sim.advance(0.1);  // the fastest mode takes over
+  const double a1 = (sim.state_vector() - rest).norm();
+  sim.advance(0.15);
+  const double a2 = (sim.state_vector() - rest).norm();
+  const double measured = std::log(a2 / a1) / 0.15;
+  INFO("predicted " << r.growth_rate << " 1/s, measured " << measured << " 1/s");
+  CHECK(a2 < 1e-2);  // still small: a linear regime
+  CHECK(measured == Approx(r.growth_rate).epsilon(0.2));
+}
