@@ -106,49 +106,76 @@ void continuous_linearisation(Simulator& sim, const StabilityOptions& o, Stabili
   r.states = static_cast<int>(n);
 }
 
-// Discrete blocks: the monodromy matrix of the full state over the hyperperiod.
+// The active (non-integer) elements of a layout.
+std::vector<int> active_elements(const std::vector<StateElement>& layout) {
+  std::vector<int> active;
+  for (std::size_t i = 0; i < layout.size(); ++i)
+    if (!layout[i].integer) active.push_back(static_cast<int>(i));
+  return active;
+}
+
+Vector restrict_to(const Vector& full, const std::vector<int>& active) {
+  Vector out(static_cast<Eigen::Index>(active.size()));
+  for (std::size_t i = 0; i < active.size(); ++i) out[static_cast<Eigen::Index>(i)] = full[active[i]];
+  return out;
+}
+
+// Discrete blocks: the monodromy matrix of the full state over the hyperperiod,
+// the product of the Jacobians of the maps from each sample instant to the next
+// (the state's layout changes between them: held outputs come and go). Short steps
+// keep a perturbation small even on a strongly unstable loop, where one over the
+// whole period would leave the linear range (or the divergence bound).
 void sampled_linearisation(Simulator& sim, std::int64_t period_ticks, const StabilityOptions& o,
                            StabilityResult& r, Eigen::MatrixXd& A,
                            std::vector<std::string>& names) {
-  const Snapshot snap = sim.snapshot();
-  const auto layout = sim.state_layout();
-  const Vector s0 = sim.state_vector();
-  std::vector<int> active;  // states on a continuum: the integer ones are held
-  for (std::size_t i = 0; i < layout.size(); ++i) {
-    if (layout[i].integer)
-      r.held_fixed.push_back(layout[i].name);
-    else
-      active.push_back(static_cast<int>(i)), names.push_back(layout[i].name);
+  const Snapshot start = sim.snapshot();
+  const auto layout0 = sim.state_layout();
+  const std::vector<int> active0 = active_elements(layout0);
+  for (const auto& e : layout0)
+    if (e.integer) r.held_fixed.push_back(e.name);
+  for (int i : active0) names.push_back(layout0[i].name);
+  const Vector x0 = restrict_to(sim.state_vector(), active0);
+  const Eigen::Index n = x0.size();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n);
+  Snapshot here = start;
+  std::vector<int> active = active0;
+  for (std::int64_t done = 0; done < period_ticks;) {
+    const std::int64_t step = std::min(std::max<std::int64_t>(sim.ticks_to_next_hit(), 1),
+                                       period_ticks - done);
+    const Vector s = sim.state_vector();
+    sim.advance_ticks(step);  // the nominal step: where it lands and what is state there
+    const Snapshot next = sim.snapshot();
+    const std::vector<int> active_next = active_elements(sim.state_layout());
+    Eigen::MatrixXd J(static_cast<Eigen::Index>(active_next.size()),
+                      static_cast<Eigen::Index>(active.size()));
+    for (std::size_t j = 0; j < active.size(); ++j) {
+      const double d = o.relative_step * std::max(std::abs(s[active[j]]), o.state_floor);
+      Vector p = s;
+      auto run = [&](double value) {
+        p[active[j]] = value;
+        sim.restore(here);
+        sim.set_state_vector(p);
+        sim.advance_ticks(step);
+        return restrict_to(sim.state_vector(), active_next);
+      };
+      const Vector up = run(s[active[j]] + d), down = run(s[active[j]] - d);
+      J.col(static_cast<Eigen::Index>(j)) = (up - down) / (2 * d);
+    }
+    M = J * M;
+    sim.restore(next);
+    here = next;
+    active = active_next;
+    done += step;
   }
-  const Eigen::Index n = static_cast<Eigen::Index>(active.size());
-  auto period_map = [&](const Vector& s) {  // Phi(s) on the active states
-    sim.restore(snap);
-    sim.set_state_vector(s);
-    sim.advance_ticks(period_ticks);
-    const Vector full = sim.state_vector();
-    Vector out(n);
-    for (Eigen::Index i = 0; i < n; ++i) out[i] = full[active[i]];
-    return out;
-  };
-  Vector x0(n);
-  for (Eigen::Index i = 0; i < n; ++i) x0[i] = s0[active[i]];
+  if (M.rows() != n) throw RuntimeError("the state's layout changed over the hyperperiod");
+  const Vector x1 = restrict_to(sim.state_vector(), active);
   const Vector scale = state_scale(x0, o.state_floor);
-  const Vector x1 = period_map(s0);
-  A.resize(n, n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double d = o.relative_step * scale[j];
-    Vector s = s0;
-    s[active[j]] = s0[active[j]] + d;
-    const Vector up = period_map(s);
-    s[active[j]] = s0[active[j]] - d;
-    const Vector down = period_map(s);
-    A.col(j) = (up - down).cwiseQuotient(scale) * (scale[j] / (2 * d));
-  }
+  A = scale.cwiseInverse().asDiagonal() * M * scale.asDiagonal();  // D^-1 M D
   const auto [drift, at] = largest_drift((x1 - x0) / r.period, x0);
   r.drift = drift;
   if (at >= 0) r.drift_state = names[at];
   r.states = static_cast<int>(n);
-  sim.restore(snap);
+  sim.restore(start);
 }
 
 }  // namespace
@@ -348,6 +375,58 @@ std::string stability_json(const StabilityResult& r) {
   }
   s += "\n  ]\n}\n";
   return s;
+}
+
+ThresholdResult find_threshold(const std::string& path, const Registry& registry,
+                               const std::vector<Override>& overrides, const std::string& key,
+                               double lo, double hi, double tolerance,
+                               const StabilityOptions& options) {
+  if (!(lo < hi) || !std::isfinite(lo) || !std::isfinite(hi) || !(tolerance > 0))
+    throw InputError(fmt::format(
+        "--threshold {}={}:{}: give a range LO:HI with LO < HI (and a positive tolerance)", key,
+        lo, hi));
+  ThresholdResult t;
+  t.key = key;
+  auto growth = [&](double value) {
+    std::vector<Override> o = overrides;
+    o.push_back({key, fmt::format("{:.17g}", value)});
+    const double g = analyse_stability(path, registry, o, options).growth_rate;
+    t.samples.emplace_back(value, g);
+    return g > options.neutral_growth;  // unstable
+  };
+  const bool lo_unstable = growth(lo), hi_unstable = growth(hi);
+  if (lo_unstable == hi_unstable)
+    throw InputError(fmt::format(
+        "--threshold {}: the diagram is {} at both ends ({} and {}); give a range that "
+        "brackets the change",
+        key, lo_unstable ? "unstable" : "stable", lo, hi));
+  double stable = lo_unstable ? hi : lo, unstable = lo_unstable ? lo : hi;
+  while (std::abs(unstable - stable) > tolerance) {
+    const double mid = 0.5 * (stable + unstable);
+    (growth(mid) ? unstable : stable) = mid;
+  }
+  t.stable_at = stable;
+  t.unstable_at = unstable;
+  return t;
+}
+
+std::string threshold_text(const ThresholdResult& t) {
+  std::string s = fmt::format("threshold of {}: stable at {:.6g}, unstable at {:.6g}\n", t.key,
+                              t.stable_at, t.unstable_at);
+  s += fmt::format("{:>14}  {:>14}\n", t.key, "growth [1/s]");
+  auto sorted = t.samples;
+  std::sort(sorted.begin(), sorted.end());
+  for (const auto& [v, g] : sorted) s += fmt::format("{:>14.6g}  {:>14.6g}\n", v, g);
+  return s;
+}
+
+std::string threshold_json(const ThresholdResult& t) {
+  std::string s = fmt::format("{{\n  \"key\": {},\n  \"stable_at\": {},\n  \"unstable_at\": {},\n  \"samples\": [",
+                              json_string(t.key), json_number(t.stable_at), json_number(t.unstable_at));
+  for (std::size_t i = 0; i < t.samples.size(); ++i)
+    s += fmt::format("{}{{\"value\": {}, \"growth_rate\": {}}}", i ? ", " : "",
+                     json_number(t.samples[i].first), json_number(t.samples[i].second));
+  return s + "]\n}\n";
 }
 
 void plot_stability_spectrum(const StabilityResult& r, const std::string& figure_path) {

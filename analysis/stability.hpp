@@ -84,6 +84,23 @@ std::string stability_text(const StabilityResult& r, int max_modes = 10);
 /// The same as JSON: stable, growth_rate, period, at, fixed_point, drift, modes[...].
 std::string stability_json(const StabilityResult& r);
 
+/// A threshold search along one parameter: bisection on the sign of the largest
+/// growth rate (beyond options.neutral_growth) between `lo` and `hi`, which must
+/// give different verdicts, until the bracket is narrower than `tolerance`.
+struct ThresholdResult {
+  std::string key;                ///< "top.kappa_v"
+  double stable_at = 0.0;         ///< the bracket's stable end
+  double unstable_at = 0.0;       ///< the bracket's unstable end
+  /// Every value analysed with its largest growth rate (1/s), in the order tried.
+  std::vector<std::pair<double, double>> samples;
+};
+ThresholdResult find_threshold(const std::string& path, const Registry& registry,
+                               const std::vector<Override>& overrides, const std::string& key,
+                               double lo, double hi, double tolerance,
+                               const StabilityOptions& options = {});
+std::string threshold_text(const ThresholdResult& t);
+std::string threshold_json(const ThresholdResult& t);
+
 /// The spectrum as a figure (gnuplot; .png, .svg or .pdf): eigenvalues lambda in the
 /// complex plane (1/s), or multipliers mu with the unit circle. Throws like plot_log.
 void plot_stability_spectrum(const StabilityResult& r, const std::string& figure_path);

@@ -449,25 +449,27 @@ struct Simulator::Impl final : OdeSystem {
     return d.slots[s].name + "." + name;
   }
 
-  std::vector<StateElement> layout() const {
+  // `named`: with each element's name (the stepping loops of an analysis skip them).
+  std::vector<StateElement> layout(bool named = true) const {
     std::vector<StateElement> out;
     using K = StateElement::Kind;
     for (std::size_t s = 0; s < run.size(); ++s)
       for (int i = 0; i < d.slots[s].xc_size; ++i)
         out.push_back({K::continuous, static_cast<int>(s), -1, i,
-                       state_name(static_cast<int>(s), true, i), false});
+                       named ? state_name(static_cast<int>(s), true, i) : std::string(), false});
     for (std::size_t s = 0; s < run.size(); ++s)
       for (int i = 0; i < d.slots[s].xd_size; ++i)
         out.push_back({K::discrete, static_cast<int>(s), -1, i,
-                       state_name(static_cast<int>(s), false, i),
+                       named ? state_name(static_cast<int>(s), false, i) : std::string(),
                        d.slots[s].block->discrete_state_is_integer(i)});
     for (std::size_t s = 0; s < run.size(); ++s) {
       if (run[s].schedule < 0 || hits_now(static_cast<int>(s))) continue;
       for (std::size_t p = 0; p < run[s].y.size(); ++p)
         for (int i = 0; i < run[s].y[p].size(); ++i)
           out.push_back({K::held, static_cast<int>(s), static_cast<int>(p), i,
-                         fmt::format("{}.{}[{}] (held)", d.slots[s].name,
-                                     d.slots[s].block->outputs()[p].name, i),
+                         named ? fmt::format("{}.{}[{}] (held)", d.slots[s].name,
+                                             d.slots[s].block->outputs()[p].name, i)
+                               : std::string(),
                          false});
     }
     return out;
@@ -761,6 +763,11 @@ std::vector<std::string> Simulator::frozen_sources() const {
   return names;
 }
 
+std::int64_t Simulator::ticks_to_next_hit() const {
+  const std::int64_t next = impl_->next_block_hit(impl_->step_tick);
+  return next == std::numeric_limits<std::int64_t>::max() ? 0 : next - impl_->step_tick;
+}
+
 std::int64_t Simulator::hyperperiod_ticks() const {
   const auto& I = *impl_;
   std::int64_t p = 0;
@@ -778,7 +785,7 @@ std::vector<StateElement> Simulator::state_layout() const {
 }
 
 Vector Simulator::state_vector() const {
-  const auto elements = impl_->layout();
+  const auto elements = impl_->layout(false);
   Vector x(static_cast<Eigen::Index>(elements.size()));
   for (std::size_t i = 0; i < elements.size(); ++i) x[i] = impl_->element(elements[i]);
   return x;
@@ -786,7 +793,7 @@ Vector Simulator::state_vector() const {
 
 void Simulator::set_state_vector(const Vector& x) {
   auto& I = *impl_;
-  const auto elements = I.layout();
+  const auto elements = I.layout(false);
   if (x.size() != static_cast<Eigen::Index>(elements.size()))
     throw RuntimeError(fmt::format("set_state_vector: {} values for {} states", x.size(),
                                    elements.size()));

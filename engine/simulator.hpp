@@ -157,6 +157,8 @@ class Simulator {
   /// any), and the same in ticks of the time base.
   double hyperperiod() const;
   std::int64_t hyperperiod_ticks() const;
+  /// Ticks from the current instant to the next hit of any discrete block (0: none).
+  std::int64_t ticks_to_next_hit() const;
   /// The state as one vector at the current instant: every continuous state, every
   /// discrete state, and the held outputs of discrete blocks that do not hit at this
   /// instant (those that hit recompute theirs before anything reads them).

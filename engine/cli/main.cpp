@@ -412,10 +412,27 @@ int cmd_study(const std::string& file, const std::vector<std::string>& sets,
 
 int cmd_stability(const std::string& file, const std::vector<std::string>& sets,
                   const std::vector<std::string>& plugins, double at, bool json,
-                  const std::string& figure, int max_modes) {
+                  const std::string& figure, int max_modes, const std::string& threshold) {
   Registry registry = make_registry(plugins, file);
   StabilityOptions options;
   options.at = at;
+  if (!threshold.empty()) {
+    // KEY=LO:HI[:TOL]
+    const auto eq = threshold.find('=');
+    double lo = 0, hi = 0, tol = 0;
+    char extra = 0;
+    const int n = eq == std::string::npos
+                      ? 0
+                      : std::sscanf(threshold.c_str() + eq + 1, "%lf:%lf:%lf%c", &lo, &hi, &tol, &extra);
+    if (n != 2 && n != 3)
+      throw InputError(fmt::format(
+          "--threshold '{}': expected block.param=LO:HI or block.param=LO:HI:TOLERANCE", threshold));
+    if (n == 2) tol = 0.01 * std::abs(hi - lo);
+    const ThresholdResult t = find_threshold(file, registry, parse_overrides(sets),
+                                             threshold.substr(0, eq), lo, hi, tol, options);
+    std::cout << (json ? threshold_json(t) : threshold_text(t));
+    return 0;
+  }
   const StabilityResult r = analyse_stability(file, registry, parse_overrides(sets), options);
   std::cout << (json ? stability_json(r) : stability_text(r, max_modes));
   if (!figure.empty()) {
@@ -532,7 +549,7 @@ int main(int argc, char** argv) {
 
   double at = std::numeric_limits<double>::quiet_NaN();
   bool json = false;
-  std::string figure;
+  std::string figure, threshold;
   int max_modes = 10;
   auto* stability = app.add_subcommand(
       "stability",
@@ -554,6 +571,11 @@ int main(int argc, char** argv) {
                         "also draw the spectrum (.png, .svg, .pdf; gnuplot): eigenvalues in the "
                         "complex plane, or multipliers with the unit circle");
   stability->add_option("--modes", max_modes, "how many modes to list (default 10)");
+  stability->add_option("--threshold", threshold,
+                        "block.param=LO:HI[:TOL]: instead, bisect the parameter between LO and "
+                        "HI (which must differ in verdict) on the sign of the largest growth "
+                        "rate until the bracket is narrower than TOL (default 1 % of HI - LO); "
+                        "prints the bracket and every value tried with its growth rate");
   stability->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
 
   try {
@@ -576,7 +598,7 @@ int main(int argc, char** argv) {
     if (*blocks) code = cmd_blocks(only, plugins);
     if (*plot) code = cmd_plot(logs, signals, labels, plot_x, out_dir, title);
     if (*study) code = cmd_study(file, sets, plugins, jobs, only_run, no_figures);
-    if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes);
+    if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes, threshold);
   } catch (const InputError& e) {
     std::cerr << "aidrive: error: " << e.what() << "\n";
     code = 2;

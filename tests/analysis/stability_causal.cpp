@@ -82,3 +82,20 @@ TEST_CASE("the predicted growth rate of the kappa_v = 10 loop matches a long sim
   CHECK(a2 < 1e-2);  // still small: a linear regime
   CHECK(measured == Approx(r.growth_rate).epsilon(0.2));
 }
+
+TEST_CASE("the threshold search on kappa_v lands between the stable and the diverging value") {
+  const std::string path = aidrive::test::source_path("diagrams/hierarchical.yaml");
+  StabilityOptions opt;
+  opt.at = 0.5;
+  const ThresholdResult c1 =
+      find_threshold(path, aidrive::test::all_blocks(), {{"plant.on_box", "true"}, {"top.c", "1"}},
+                     "top.kappa_v", 4, 20, 0.1, opt);
+  CHECK(c1.stable_at >= 9);
+  CHECK(c1.unstable_at <= 10);
+  CHECK(c1.unstable_at - c1.stable_at <= 0.1);
+  const ThresholdResult c01 =
+      find_threshold(path, aidrive::test::all_blocks(), {{"plant.on_box", "true"}, {"top.c", "0.1"}},
+                     "top.kappa_v", 40, 100, 0.5, opt);
+  CHECK(c01.stable_at >= 70);
+  CHECK(c01.unstable_at <= 80);
+}
