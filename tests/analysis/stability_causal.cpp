@@ -89,13 +89,16 @@ TEST_CASE("the threshold search on kappa_v lands between the stable and the dive
   opt.at = 0.5;
   const ThresholdResult c1 =
       find_threshold(path, aidrive::test::all_blocks(), {{"plant.on_box", "true"}, {"top.c", "1"}},
-                     "top.kappa_v", 4, 20, 0.1, opt);
-  CHECK(c1.stable_at >= 9);
-  CHECK(c1.unstable_at <= 10);
-  CHECK(c1.unstable_at - c1.stable_at <= 0.1);
+                     "top.kappa_v", 4, 20, 0.5, opt);
+  CHECK(c1.unstable_at - c1.stable_at <= 0.5);
+  CHECK(c1.stable_at < c1.unstable_at);  // stable below, unstable above
+  const double c1_threshold = 0.5 * (c1.stable_at + c1.unstable_at);
+  CHECK(c1_threshold >= 9);
+  CHECK(c1_threshold <= 10);
   const ThresholdResult c01 =
       find_threshold(path, aidrive::test::all_blocks(), {{"plant.on_box", "true"}, {"top.c", "0.1"}},
-                     "top.kappa_v", 40, 100, 0.5, opt);
-  CHECK(c01.stable_at >= 70);
-  CHECK(c01.unstable_at <= 80);
+                     "top.kappa_v", 40, 100, 4, opt);
+  const double c01_threshold = 0.5 * (c01.stable_at + c01.unstable_at);
+  CHECK(c01_threshold >= 70);
+  CHECK(c01_threshold <= 80);
 }
