@@ -16,6 +16,7 @@
 
 #include "analysis/metrics.hpp"
 #include "analysis/plot.hpp"
+#include "analysis/stability.hpp"
 #include "analysis/run_record.hpp"
 #include "engine/errors.hpp"
 #include "engine/suggest.hpp"
@@ -112,7 +113,8 @@ std::vector<ComparePanel> panels(const YAML::Node& n, const std::string& file) {
 
 const std::set<std::string>& metric_kinds() {
   static const std::set<std::string> k = {"rise_time",  "settling_time", "overshoot", "mean",
-                                          "mean_error", "rms",           "peak",      "stable"};
+                                          "mean_error", "rms",           "peak",      "stable",
+                                          "growth_rate"};
   return k;
 }
 
@@ -181,13 +183,18 @@ Study load_study(const std::string& path) {
       MetricSpec spec;
       spec.where = at(m, path);
       check_keys(m, path, "metric",
-                 {"name", "kind", "signal", "target", "from", "band", "bound", "window"});
+                 {"name", "kind", "signal", "target", "from", "band", "bound", "window", "at"});
       spec.name = text(m["name"], path, "metric name");
       spec.kind = text(m["kind"], path, "metric kind");
       if (!metric_kinds().count(spec.kind))
         throw InputError(fmt::format("unknown metric kind '{}'; expected one of {}", spec.kind,
                                      fmt::join(metric_kinds(), ", ")),
                          at(m["kind"], path));
+      if (m["at"]) spec.at = number(m["at"], path, "metric at");
+      if (spec.kind == "growth_rate") {  // no signal: the whole diagram, linearised
+        s.metrics.push_back(std::move(spec));
+        continue;
+      }
       if (spec.kind != "stable" || m["signal"]) {  // stable: optional, default every column
         const YAML::Node sig = m["signal"];
         if (sig && sig.IsSequence() && sig.size() > 0) {
@@ -486,7 +493,23 @@ std::vector<RunOutcome> run_study(const Study& s, const Registry& registry,
         record.stats = &sim.stats();
         record.wall_seconds = o.wall_seconds;
         write_run_record(dir + "/run.yaml", loaded[i], record);
-        for (const auto& m : s.metrics) o.values[m.name] = compute_metric(m, mem, o.ok);
+        for (const auto& m : s.metrics) {
+          if (m.kind != "growth_rate") {
+            o.values[m.name] = compute_metric(m, mem, o.ok);
+            continue;
+          }
+          // The largest growth rate at the operating point (docs/stability.md);
+          // none when the run to it fails.
+          StabilityOptions so;
+          so.at = m.at;
+          auto ov = r.overrides;
+          ov.insert(ov.end(), opt.overrides.begin(), opt.overrides.end());
+          try {
+            o.values[m.name] = analyse_stability(r.diagram, registry, ov, so).growth_rate;
+          } catch (const RuntimeError&) {
+            o.values[m.name] = std::nullopt;
+          }
+        }
         if (opt.figures && r.figure && !loaded[i].plot.empty() && !mem.t().empty()) {
           o.figure = s.figures_dir + "/" + r.name + ".png";
           try {

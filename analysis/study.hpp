@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -20,6 +21,7 @@ struct MetricSpec {
   std::string name;  ///< column title
   std::string
       kind;  ///< rise_time | settling_time | overshoot | mean | mean_error | rms | peak | stable
+            ///< | growth_rate (the largest of aidrive stability at `at`, 1/s)
   std::string signal;  ///< "block.port[i]"
   /// Further signals tried in order when `signal` is not logged (a list in the file),
   /// so one column can compare diagrams whose blocks are named differently.
@@ -29,6 +31,8 @@ struct MetricSpec {
   double band = 0.02;            ///< settling band
   double window_from = -1, window_to = -1;  ///< for mean/rms/peak (default: last 2 s)
   double bound = 1e3;  ///< stable: every logged |value| (or only `signal`'s, if given) below this
+  /// growth_rate: the operating time T (s) of the stability analysis; NaN = time.duration.
+  double at = std::numeric_limits<double>::quiet_NaN();
   std::string where;
 };
 

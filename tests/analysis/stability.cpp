@@ -4,9 +4,13 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "analysis/stability.hpp"
+#include "analysis/study.hpp"
+#include "tests/support/cli_helpers.hpp"
 #include "tests/support/sim_helpers.hpp"
 
 using namespace aidrive;
@@ -181,4 +185,24 @@ TEST_CASE("state names come from the blocks: the layer's beliefs, the plant's ph
   for (const auto& e : sim.state_layout())
     if (e.name == "gen_enc.started") CHECK(e.integer);
   sim.end();
+}
+
+TEST_CASE("a study's growth_rate metric is the largest growth rate of each run") {
+  namespace fs = std::filesystem;
+  const fs::path dir = aidrive::test::fresh_dir("stability_study");
+  std::ofstream(dir / "loop.yaml") << integrator_loop(5);
+  std::ofstream(dir / "study.yaml")
+      << "study: growth\nrun_figures: false\nfigures: " << (dir / "fig").string()
+      << "\nreport: " << (dir / "R.md").string() << "\nlogs: " << (dir / "logs").string()
+      << "\ndefaults: {diagram: " << (dir / "loop.yaml").string() << "}\n"
+      << "runs:\n  - {name: k5}\n  - {name: k25, set: [k.k=-25]}\n"
+      << "metrics:\n  - {name: growth, kind: growth_rate, at: 0.2}\n";
+  StudyOptions opt;
+  opt.figures = false;
+  const auto out = run_study(load_study((dir / "study.yaml").string()), all_blocks(), opt);
+  REQUIRE(out.size() == 2);
+  REQUIRE(out[0].values.at("growth"));
+  CHECK(*out[0].values.at("growth") == Approx(std::log(0.5) / 0.1).epsilon(1e-6));
+  REQUIRE(out[1].values.at("growth"));
+  CHECK(*out[1].values.at("growth") == Approx(std::log(1.5) / 0.1).epsilon(1e-6));
 }
