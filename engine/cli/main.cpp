@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <set>
 #include <optional>
 #include <thread>
@@ -18,6 +19,7 @@
 
 #include "analysis/plot.hpp"
 #include "analysis/run_record.hpp"
+#include "analysis/stability.hpp"
 #include "analysis/study.hpp"
 #include "blocks/ai/register.hpp"
 #include "blocks/generic/register.hpp"
@@ -408,6 +410,38 @@ int cmd_study(const std::string& file, const std::vector<std::string>& sets,
   return 0;
 }
 
+int cmd_stability(const std::string& file, const std::vector<std::string>& sets,
+                  const std::vector<std::string>& plugins, double at, bool json,
+                  const std::string& figure, int max_modes, const std::string& threshold) {
+  Registry registry = make_registry(plugins, file);
+  StabilityOptions options;
+  options.at = at;
+  if (!threshold.empty()) {
+    // KEY=LO:HI[:TOL]
+    const auto eq = threshold.find('=');
+    double lo = 0, hi = 0, tol = 0;
+    char extra = 0;
+    const int n = eq == std::string::npos
+                      ? 0
+                      : std::sscanf(threshold.c_str() + eq + 1, "%lf:%lf:%lf%c", &lo, &hi, &tol, &extra);
+    if (n != 2 && n != 3)
+      throw InputError(fmt::format(
+          "--threshold '{}': expected block.param=LO:HI or block.param=LO:HI:TOLERANCE", threshold));
+    if (n == 2) tol = 0.01 * std::abs(hi - lo);
+    const ThresholdResult t = find_threshold(file, registry, parse_overrides(sets),
+                                             threshold.substr(0, eq), lo, hi, tol, options);
+    std::cout << (json ? threshold_json(t) : threshold_text(t));
+    return 0;
+  }
+  const StabilityResult r = analyse_stability(file, registry, parse_overrides(sets), options);
+  std::cout << (json ? stability_json(r) : stability_text(r, max_modes));
+  if (!figure.empty()) {
+    plot_stability_spectrum(r, figure);
+    if (!json) std::cout << "figure: " << figure << "\n";
+  }
+  return 0;
+}
+
 /// The exit code, honouring a block's request to skip static teardown
 /// (engine/process_exit.hpp): the log is closed by now (cmd_run's scope).
 int end_program(int code) {
@@ -513,6 +547,37 @@ int main(int argc, char** argv) {
   study->add_flag("--no-figures", no_figures, "skip the figures");
   study->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
 
+  double at = std::numeric_limits<double>::quiet_NaN();
+  bool json = false;
+  std::string figure, threshold;
+  int max_modes = 10;
+  auto* stability = app.add_subcommand(
+      "stability",
+      "Linearise a diagram at time T of a deterministic run (every noise parameter 0, "
+      "sources frozen at their value at T): eigenvalues of the continuous Jacobian, or, "
+      "with discrete blocks, Floquet multipliers of the full state over the hyperperiod; "
+      "prints the verdict and the least stable modes with the states that carry them. "
+      "Exit 0 stable or not, 1 when the run to T fails (diverges), 2 bad input");
+  stability->add_option("file", file, "diagram file (YAML)")->required();
+  stability->add_option("--set", sets, "override a value, as for run")->take_all();
+  stability->add_option("--at", at,
+                        "the operating time T in s (default: time.duration); rounded down "
+                        "to the diagram's time base");
+  stability->add_flag("--json", json,
+                      "print JSON instead: stable, growth_rate (the largest, 1/s), period (s; "
+                      "0 for continuous eigenvalues), at, fixed_point, drift, modes [{growth_rate, "
+                      "frequency_hz, damping_ratio, eigenvalue, states [{name, weight}]}]");
+  stability->add_option("--figure", figure,
+                        "also draw the spectrum (.png, .svg, .pdf; gnuplot): eigenvalues in the "
+                        "complex plane, or multipliers with the unit circle");
+  stability->add_option("--modes", max_modes, "how many modes to list (default 10)");
+  stability->add_option("--threshold", threshold,
+                        "block.param=LO:HI[:TOL]: instead, bisect the parameter between LO and "
+                        "HI (which must differ in verdict) on the sign of the largest growth "
+                        "rate until the bracket is narrower than TOL (default 1 % of HI - LO); "
+                        "prints the bracket and every value tried with its growth rate");
+  stability->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -533,6 +598,7 @@ int main(int argc, char** argv) {
     if (*blocks) code = cmd_blocks(only, plugins);
     if (*plot) code = cmd_plot(logs, signals, labels, plot_x, out_dir, title);
     if (*study) code = cmd_study(file, sets, plugins, jobs, only_run, no_figures);
+    if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes, threshold);
   } catch (const InputError& e) {
     std::cerr << "aidrive: error: " << e.what() << "\n";
     code = 2;
