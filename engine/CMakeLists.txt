@@ -4,7 +4,8 @@
 # (the glob, so that adding one is that file and that line).
 file(GLOB aidrive_solver_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/solvers/*.cpp)
 add_library(aidrive_engine
-  block.cpp params.cpp registry.cpp diagram.cpp simulator.cpp eigen_linear_solver.cpp rational.cpp
+  block.cpp params.cpp registry.cpp diagram.cpp diagram_jacobian.cpp simulator.cpp
+  eigen_linear_solver.cpp rational.cpp
   csv_log.cpp loader.cpp process_exit.cpp suggest.cpp plugins.cpp signal_ref.cpp
   ${aidrive_solver_sources})
 # engine/api_version.hpp (AIDRIVE_VERSION, checked when a plugin is loaded) is the project version.

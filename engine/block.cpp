@@ -27,6 +27,25 @@ int Block::add_output(std::string name, int size) {
   return static_cast<int>(outputs_.size()) - 1;
 }
 
+void BlockJacobian::resize(int n, const std::vector<int>& in, const std::vector<int>& out) {
+  inputs = static_cast<int>(in.size());
+  dx_dx = Eigen::MatrixXd::Zero(n, n);
+  dx_du.clear();
+  dy_dx.clear();
+  dy_du.clear();
+  for (int m : in) dx_du.push_back(Eigen::MatrixXd::Zero(n, m));
+  for (int p : out) {
+    dy_dx.push_back(Eigen::MatrixXd::Zero(p, n));
+    for (int m : in) dy_du.push_back(Eigen::MatrixXd::Zero(p, m));
+  }
+}
+
+void BlockJacobian::set_zero() {
+  dx_dx.setZero();
+  for (auto* list : {&dx_du, &dy_dx, &dy_du})
+    for (auto& m : *list) m.setZero();
+}
+
 std::string PortInfo::unit_of(int i) const {
   if (i >= 0 && i < static_cast<int>(components.size()) && !components[i].unit.empty())
     return components[i].unit;

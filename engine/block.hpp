@@ -14,6 +14,8 @@
 //   output()       continuous block: whenever the solver needs it;
 //                  discrete block: exactly once at each of its sample hits (held between)
 //   derivatives()  continuous states only, whenever the solver needs them
+//   jacobian()     continuous block with has_jacobian() only, whenever the solver
+//                  needs the diagram's Jacobian (after output() at the same instant)
 //   update()       discrete states only, at each sample hit, after every output of
 //                  that instant was computed and logged
 //   finish()       once per run, on every stop (normal end, error, interrupt)
@@ -99,6 +101,23 @@ struct Context {
   double mode_time() const { return std::isnan(t_major) ? t : t_major; }
 };
 
+/// A continuous block's partial derivatives at one instant (Block::jacobian),
+/// sized by the engine before the run and zeroed before each call: with n
+/// continuous states, d derivatives / d state (n x n), d derivatives / d input
+/// i (n x size of i), d output o / d state (size of o x n) and d output o /
+/// d input i (size of o x size of i; read only where feedthrough(o, i)).
+/// A block assigns into them without resizing.
+struct BlockJacobian {
+  Eigen::MatrixXd dx_dx;
+  std::vector<Eigen::MatrixXd> dx_du, dy_dx, dy_du;  ///< dy_du: output o, input i at o * inputs + i
+  /// Sizes (and zeroes) every matrix: n states, the input and output port sizes.
+  void resize(int n, const std::vector<int>& in, const std::vector<int>& out);
+  void set_zero();
+  Eigen::MatrixXd& dy_du_of(int out, int in) { return dy_du[out * inputs + in]; }
+  const Eigen::MatrixXd& dy_du_of(int out, int in) const { return dy_du[out * inputs + in]; }
+  int inputs = 0;
+};
+
 class HitTrigger;  // engine/hit_trigger.hpp
 
 class Block {
@@ -147,6 +166,19 @@ class Block {
   virtual void derivatives(const Context& c, VecMap dxc) {
     (void)c;
     (void)dxc;
+  }
+  /// Does jacobian() give this continuous block's partial derivatives? Default
+  /// no: the engine then takes them by finite differences of output() and
+  /// derivatives() (docs/engine.md, "Jacobians").
+  virtual bool has_jacobian() const { return false; }
+  /// The partial derivatives at c (only if has_jacobian()): `J` comes sized and
+  /// zeroed; the engine has just called output() with the same c (so a block may
+  /// reuse what it computed there, as for derivatives()). Where the block is not
+  /// smooth, the derivative of the smooth side the block is on at c (e.g. zero
+  /// past a saturation).
+  virtual void jacobian(const Context& c, BlockJacobian& J) {
+    (void)c;
+    (void)J;
   }
   /// Next discrete state; `xd_next` starts as a copy of the current one.
   virtual void update(const Context& c, VecMap xd_next) {

@@ -107,7 +107,7 @@ std::string resolved_text(const YAML::Node& root, const std::string& name) {
 
 const std::vector<std::string> time_keys = {"duration", "solver",   "step",  "rtol",
                                             "atol",     "max_step", "clock", "bound",
-                                            "trigger_lead"};
+                                            "trigger_lead", "jacobian"};
 const std::vector<std::string> log_keys = {"rate", "signals"};
 const std::vector<std::string> top_keys = {"diagram", "description", "params", "time",
                                            "blocks",  "wires",       "log",    "plot",
@@ -304,6 +304,7 @@ struct Loader {
         try {
           std::string note;
           o.solver = find_solver(string_of(v, file, "time.solver"), &note).name;
+          o.solver_why = "time.solver";
           if (!note.empty()) {
             auto set = override_where.find("time.solver");  // "--set time.solver=ros2"
             deprecated_once((set != override_where.end() ? set->second : where(v, file)) +
@@ -312,6 +313,11 @@ struct Loader {
         } catch (const InputError& e) {
           fail(v, file, e.what());
         }
+      } else if (key == "jacobian") {
+        std::string j = string_of(v, file, "time.jacobian");
+        if (j != "blocks" && j != "difference")
+          fail(v, file, "time.jacobian must be 'blocks' or 'difference'");
+        o.difference_jacobian = j == "difference";
       } else if (key == "clock") {
         std::string c = string_of(v, file, "time.clock");
         if (c != "simulated" && c != "wall")
@@ -558,6 +564,11 @@ struct Loader {
       }
     }
     out.diagram = builder.build();
+    if (out.time.solver_why.empty()) {  // no time.solver: the default rule
+      const SolverChoice choice = default_solver(*out.diagram);
+      out.time.solver = choice.solver->name;
+      out.time.solver_why = choice.why;
+    }
     for (auto& slot : out.diagram->slots) {  // a composite's bound covers its inner blocks
       auto it = bounds.find(slot.name.substr(0, slot.name.find('/')));
       if (it != bounds.end()) slot.bound = it->second;

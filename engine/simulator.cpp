@@ -8,6 +8,7 @@
 #include <functional>
 #include <thread>
 
+#include "engine/diagram_jacobian.hpp"
 #include "engine/errors.hpp"
 #include "engine/hit_trigger.hpp"
 #include "engine/rational.hpp"
@@ -63,6 +64,7 @@ struct Simulator::Impl final : OdeSystem {
   double t_major = 0.0;
   const SolverInfo& solver_info;
   std::unique_ptr<Solver> solver;  // none without continuous state
+  std::unique_ptr<DiagramJacobian> diagram_jacobian;  // sized in prepare()
   std::string bad_derivative;
 
   // Logging.
@@ -105,6 +107,9 @@ struct Simulator::Impl final : OdeSystem {
     log_schedule = schedules;
     mark_ode_inputs();
     xc = Vector::Zero(d.xc_total);
+    std::vector<DiagramJacobian::SlotRun> io;
+    for (auto& r : run) io.push_back({&r.y, &r.u, &r.xd, r.schedule < 0});
+    diagram_jacobian = std::make_unique<DiagramJacobian>(d, continuous_order, std::move(io));
   }
 
   void build_timebase(double log_rate) {
@@ -273,6 +278,13 @@ struct Simulator::Impl final : OdeSystem {
   const std::string& failure() const override { return bad_derivative; }
   void clear_failure() override { bad_derivative.clear(); }
   BlockTriangular jacobian_structure() const override { return jacobian_blocks(); }
+  bool difference_jacobian() const override { return opt.difference_jacobian; }
+
+  int jacobian(double t, const double* x, double* J) override {
+    const int flag = diagram_jacobian->evaluate(t, t_major, x, J);
+    if (flag != 0) bad_derivative = diagram_jacobian->failure();
+    return flag;
+  }
 
   std::string describe_state(int i) const override {
     for (const auto& slot : d.slots)
@@ -564,6 +576,31 @@ RunStats Simulator::run() {
   stop_all(I.stats.completed);
   collect_reports();
   return I.stats;
+}
+
+Eigen::MatrixXd Simulator::jacobian(bool difference) {
+  auto& I = *impl_;
+  const int n = I.d.xc_total;
+  const double t = I.stats.t_end;
+  I.t_major = t;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+  if (!difference) {
+    if (n > 0 && I.jacobian(t, I.xc.data(), J.data()) != 0) throw RuntimeError(I.bad_derivative);
+    return J;
+  }
+  Vector x = I.xc, plus(n), minus(n);
+  for (int j = 0; j < n; ++j) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
+    x[j] = I.xc[j] + h;
+    const int up = I.rhs(t, x.data(), plus.data());
+    x[j] = I.xc[j] - h;
+    const int down = I.rhs(t, x.data(), minus.data());
+    x[j] = I.xc[j];
+    if (up != 0 || down != 0) throw RuntimeError(I.bad_derivative);
+    J.col(j) = (plus - minus) / (2 * h);
+  }
+  if (n > 0) I.rhs(t, I.xc.data(), plus.data());  // the outputs back at the state
+  return J;
 }
 
 const Vector& Simulator::output(const std::string& ref) const {

@@ -17,10 +17,18 @@ struct SimOptions {
   /// A name from the solver registry (engine/solvers/solver.hpp: solvers(),
   /// find_solver()); the Simulator throws InputError for an unknown one.
   std::string solver = "cvode-bdf";
+  /// Why `solver`: "time.solver" when the diagram names it, else the default
+  /// rule's reason (engine/solvers/solver.hpp: default_solver; the loader
+  /// applies it). Empty for options built in C++.
+  std::string solver_why;
   double step = 1e-3;  ///< fixed-step solvers: the step (shortened to land on hits)
   double rtol = 1e-6, atol = 1e-8;
   bool wall_clock = false;  ///< pace simulated time to real time
   double max_step = 0.0;    ///< error-controlled solvers: max step (0 = solver default)
+  /// How the implicit solvers get df/dx: assembled from the blocks' Jacobians
+  /// (engine/diagram_jacobian.hpp; finite differences per block without one),
+  /// or, with true, difference quotients of the whole diagram (time.jacobian).
+  bool difference_jacobian = false;
   /// Wall clock: how long (s) before its wall time a hit may be released by a
   /// block's HitTrigger notify. 0: one gap, i.e. not before the wall time of the
   /// previous grid instant (docs/engine.md, "Event-triggered hits").
@@ -99,6 +107,12 @@ class Simulator {
   RunStats run();
   /// The counters so far: after run() returned or threw (a failed run's record).
   const RunStats& stats() const;
+
+  /// df/dx of the continuous states where the last run() stopped (the discrete
+  /// outputs held): assembled from the blocks' Jacobians as the solvers get it,
+  /// or with `difference`, central differences of the whole diagram's RHS (a
+  /// check of the first). Empty without continuous state.
+  Eigen::MatrixXd jacobian(bool difference = false);
 
   /// Current value of an output (after run(): its last value).
   const Vector& output(const std::string& ref) const;

@@ -1,6 +1,7 @@
 #include "plant/dc_motor.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "plant/sizes.hpp"
 
@@ -69,6 +70,20 @@ void DcMotor::derivatives(const Context& c, VecMap dxc) {
     const double v = std::clamp(pwm[j], -1.0, 1.0) * v_battery_;
     dxc[j] = (v - resistance_ * c.xc[j] - k_ * gear_ratio_ * w[j]) /
              inductance_;  // L i' = V - R i - k N w
+  }
+}
+
+// d i'/d i = -R/L, d i'/d d = V_bat/L inside the clamp (0 beyond), d i'/d w = -k N/L;
+// d tau/d i = k N, d energy/d i = L i.
+void DcMotor::jacobian(const Context& c, BlockJacobian& J) {
+  const Vector& pwm = c.u(kPwm);
+  for (int j = 0; j < n_; ++j) {
+    J.dx_dx(j, j) = -resistance_ / inductance_;
+    J.dx_du[kPwm](j, j) = std::abs(pwm[j]) < 1.0 ? v_battery_ / inductance_ : 0.0;
+    J.dx_du[kSpeed](j, j) = -k_ * gear_ratio_ / inductance_;
+    J.dy_dx[kTorque](j, j) = k_ * gear_ratio_;
+    J.dy_dx[kCurrent](j, j) = 1.0;
+    J.dy_dx[kEnergy](0, j) = inductance_ * c.xc[j];
   }
 }
 

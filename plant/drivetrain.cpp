@@ -94,4 +94,34 @@ void Drivetrain::derivatives(const Context& c, VecMap dxc) {
   }
 }
 
+// The partial derivatives of the equations above, per side j (state layout
+// [w_1, w_2, phi, theta]); d tanh(w/w_c)/dw = (1 - tanh^2) / w_c.
+void Drivetrain::jacobian(const Context& c, BlockJacobian& J) {
+  const int w1 = 0, w2 = n_, phi = 2 * n_, theta = 3 * n_;
+  for (int j = 0; j < n_; ++j) {
+    const double th = std::tanh(c.xc[j] / coulomb_speed_);
+    const double dfriction = viscous_ + coulomb_ * (1.0 - th * th) / coulomb_speed_;
+    auto& A = J.dx_dx;
+    A(w1 + j, w1 + j) = -(dfriction + damping_) / motor_inertia_;
+    A(w1 + j, w2 + j) = damping_ / motor_inertia_;
+    A(w1 + j, phi + j) = -stiffness_ / motor_inertia_;
+    A(w2 + j, w1 + j) = damping_ / wheel_inertia_;
+    A(w2 + j, w2 + j) = -damping_ / wheel_inertia_;
+    A(w2 + j, phi + j) = stiffness_ / wheel_inertia_;
+    A(phi + j, w1 + j) = 1.0;
+    A(phi + j, w2 + j) = -1.0;
+    A(theta + j, w2 + j) = 1.0;
+    J.dx_du[kTorque](w1 + j, j) = 1.0 / motor_inertia_;
+    J.dx_du[kLoad](w2 + j, j) = -1.0 / wheel_inertia_;
+    J.dy_dx[kMotorSpeed](j, w1 + j) = 1.0;
+    J.dy_dx[kMotorAngle](j, theta + j) = 1.0;
+    J.dy_dx[kMotorAngle](j, phi + j) = 1.0;
+    J.dy_dx[kSpeed](j, w2 + j) = 1.0;
+    J.dy_dx[kAngle](j, theta + j) = 1.0;
+    J.dy_dx[kEnergy](0, w1 + j) = motor_inertia_ * c.xc[w1 + j];
+    J.dy_dx[kEnergy](0, w2 + j) = wheel_inertia_ * c.xc[w2 + j];
+    J.dy_dx[kEnergy](0, phi + j) = stiffness_ * c.xc[phi + j];
+  }
+}
+
 }  // namespace aidrive

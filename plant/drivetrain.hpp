@@ -32,6 +32,8 @@ class Drivetrain : public Block {
   bool feedthrough(int, int) const override { return false; }
   void output(const Context& c, std::span<Vector> y) override;
   void derivatives(const Context& c, VecMap dxc) override;
+  bool has_jacobian() const override { return true; }
+  void jacobian(const Context& c, BlockJacobian& J) override;
 
  private:
   std::string name_;

@@ -49,4 +49,33 @@ void PlanarChassis::derivatives(const Context& c, VecMap dxc) {
   dxc[kOmega] = f[2] / yaw_inertia_;
 }
 
+// The partial derivatives of the equations above.
+void PlanarChassis::jacobian(const Context& c, BlockJacobian& J) {
+  const double psi = c.xc[kPsi], vx = c.xc[kVx], vy = c.xc[kVy], omega = c.xc[kOmega];
+  const double cs = std::cos(psi), sn = std::sin(psi);
+  auto& A = J.dx_dx;
+  A(kX, kPsi) = -vx * sn - vy * cs;
+  A(kX, kVx) = cs;
+  A(kX, kVy) = -sn;
+  A(kY, kPsi) = vx * cs - vy * sn;
+  A(kY, kVx) = sn;
+  A(kY, kVy) = cs;
+  A(kPsi, kOmega) = 1.0;
+  A(kVx, kVy) = omega;
+  A(kVx, kOmega) = vy;
+  A(kVy, kVx) = -omega;
+  A(kVy, kOmega) = -vx;
+  auto& B = J.dx_du[kWrench];
+  B(kVx, 0) = 1.0 / mass_;
+  B(kVy, 1) = 1.0 / mass_;
+  B(kOmega, 2) = 1.0 / yaw_inertia_;
+  for (int i = 0; i < 3; ++i) {
+    J.dy_dx[kTwist](i, kVx + i) = 1.0;
+    J.dy_dx[kPose](i, kX + i) = 1.0;
+  }
+  J.dy_dx[kEnergy](0, kVx) = mass_ * vx;
+  J.dy_dx[kEnergy](0, kVy) = mass_ * vy;
+  J.dy_dx[kEnergy](0, kOmega) = yaw_inertia_ * omega;
+}
+
 }  // namespace aidrive

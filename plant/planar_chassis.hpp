@@ -21,6 +21,8 @@ class PlanarChassis : public Block {
   bool feedthrough(int, int) const override { return false; }
   void output(const Context& c, std::span<Vector> y) override;
   void derivatives(const Context& c, VecMap dxc) override;
+  bool has_jacobian() const override { return true; }
+  void jacobian(const Context& c, BlockJacobian& J) override;
 
  private:
   double mass_, yaw_inertia_;

@@ -136,6 +136,51 @@ WheelContact::Patch WheelContact::patch(const Context& c, int i) const {
   return out;
 }
 
+// The derivatives of patch() by the chain rule. |s| has a corner at zero
+// slip; there the derivatives of |s|, mu(|s|) and |M s| are taken as zero (their
+// value along s = 0, the symmetric choice).
+WheelContact::PatchPartials WheelContact::patch_partials(const Context& c, int i) const {
+  const Vector& w = c.u(kWheelSpeed);
+  const Vector& twist = c.u(kTwist);
+  const double x = positions_(i, 0), y = positions_(i, 1);
+  const Eigen::Vector2d s(twist[0] - twist[2] * y - radius_ * w[sides_[i]],
+                          twist[1] + twist[2] * x);
+  const Eigen::Vector2d z = c.xc.segment<2>(2 * i);
+  const double speed = s.norm();
+  const Eigen::RowVector2d dspeed =
+      speed > 0 ? Eigen::RowVector2d(s.transpose() / speed) : Eigen::RowVector2d::Zero();
+  const double u = speed / stribeck_velocity_, delta = stribeck_exponent_;
+  const double ud = delta == 2.0 ? u * u : std::pow(u, delta);
+  const double stribeck = std::exp(-ud);
+  // d exp(-u^delta)/d|s| = -delta u^(delta - 1) exp(-u^delta) / v_s
+  const double dstribeck = speed > 0 ? -delta * ud / u * stribeck / stribeck_velocity_ : 0.0;
+  const Eigen::Vector2d mu = mu_k_ + (mu_s_ - mu_k_) * stribeck;
+  const Eigen::Matrix2d dmu = (mu_s_ - mu_k_) * (dstribeck * dspeed);  // dmu_j/ds_k
+  const Eigen::Vector2d ms = mu.cwiseProduct(s);                        // M s
+  const double m_slip = ms.norm();
+  Eigen::Matrix2d dms = s.asDiagonal() * dmu;  // d(M s)_j/ds_k = dmu_j/ds_k s_j + mu_j
+  dms.diagonal() += mu;
+  const Eigen::RowVector2d dm_slip =
+      m_slip > 0 ? Eigen::RowVector2d(ms.transpose() * dms / m_slip) : Eigen::RowVector2d::Zero();
+  const double q = speed / damping_velocity_, fade = std::exp(-q * q);
+  const Eigen::RowVector2d dfade = -2.0 * q / damping_velocity_ * fade * dspeed;
+  PatchPartials d;
+  d.zdot_z.setZero();
+  d.force_z.setZero();
+  for (int j = 0; j < 2; ++j) {
+    const double mj = mu[j], k = sigma0_[j] / normal_[i];
+    const double alpha = k * m_slip / (mj * mj);
+    const Eigen::RowVector2d dalpha = k * (dm_slip / (mj * mj) - 2.0 * m_slip * dmu.row(j) / (mj * mj * mj));
+    const double zdot = s[j] - alpha * z[j];
+    const Eigen::RowVector2d e = Eigen::RowVector2d::Unit(j);
+    d.zdot_s.row(j) = e - z[j] * dalpha;
+    d.zdot_z(j, j) = -alpha;
+    d.force_s.row(j) = -(sigma1_[j] * (zdot * dfade + fade * d.zdot_s.row(j)) + sigma2_[j] * e);
+    d.force_z(j, j) = -(sigma0_[j] + sigma1_[j] * fade * d.zdot_z(j, j));
+  }
+  return d;
+}
+
 void WheelContact::output(const Context& c, std::span<Vector> y) {
   y[kWrench].setZero();
   y[kLoad].setZero();
@@ -160,6 +205,33 @@ void WheelContact::derivatives(const Context& c, VecMap dxc) {
     return;
   }
   for (int i = 0; i < wheels(); ++i) dxc.segment<2>(2 * i) = patch(c, i).zdot;
+}
+
+// The partial derivatives of output() and derivatives(): per wheel, those of
+// patch_partials() mapped through ds/d twist, ds/d w and the sums of the wrench.
+void WheelContact::jacobian(const Context& c, BlockJacobian& J) {
+  for (int i = 0; i < wheels(); ++i) {
+    const Eigen::Vector2d z = c.xc.segment<2>(2 * i);
+    J.dy_dx[kEnergy].block<1, 2>(0, 2 * i) = sigma0_.cwiseProduct(z).transpose();
+    if (on_box_) continue;
+    const double x = positions_(i, 0), y = positions_(i, 1);
+    const int side = sides_[i];
+    const PatchPartials d = patch_partials(c, i);
+    Eigen::Matrix<double, 2, 3> s_twist;  // ds/d twist
+    s_twist << 1, 0, -y, 0, 1, x;
+    const Eigen::Vector2d s_w(-radius_, 0.0);  // ds/d w_side
+    Eigen::Matrix<double, 3, 2> sum;            // wrench += sum F (M = x F_y - y F_x)
+    sum << 1, 0, 0, 1, -y, x;
+    J.dx_dx.block<2, 2>(2 * i, 2 * i) = d.zdot_z;
+    J.dx_du[kTwist].middleRows<2>(2 * i) = d.zdot_s * s_twist;
+    J.dx_du[kWheelSpeed].block<2, 1>(2 * i, side) = d.zdot_s * s_w;
+    J.dy_dx[kWrench].middleCols<2>(2 * i) += sum * d.force_z;
+    J.dy_du_of(kWrench, kTwist) += sum * d.force_s * s_twist;
+    J.dy_du_of(kWrench, kWheelSpeed).col(side) += sum * d.force_s * s_w;
+    J.dy_dx[kLoad].block<1, 2>(side, 2 * i) += radius_ * d.force_z.row(0);
+    J.dy_du_of(kLoad, kTwist).row(side) += radius_ * d.force_s.row(0) * s_twist;
+    J.dy_du_of(kLoad, kWheelSpeed)(side, side) += radius_ * d.force_s.row(0).dot(s_w);
+  }
 }
 
 }  // namespace aidrive

@@ -37,6 +37,8 @@ class WheelContact : public Block {
   bool feedthrough(int out, int in) const override;
   void output(const Context& c, std::span<Vector> y) override;
   void derivatives(const Context& c, VecMap dxc) override;
+  bool has_jacobian() const override { return true; }
+  void jacobian(const Context& c, BlockJacobian& J) override;
 
  private:
   int wheels() const { return static_cast<int>(positions_.rows()); }
@@ -45,6 +47,11 @@ class WheelContact : public Block {
     Eigen::Vector2d slip, zdot, force;
   };
   Patch patch(const Context& c, int i) const;
+  /// Wheel i's partial derivatives of z' and F in its slip s and deflection z.
+  struct PatchPartials {
+    Eigen::Matrix2d zdot_s, zdot_z, force_s, force_z;
+  };
+  PatchPartials patch_partials(const Context& c, int i) const;
 
   std::string name_;
   Eigen::MatrixXd positions_;  ///< k x 2: x forward, y left, from the centre of mass

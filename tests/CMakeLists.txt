@@ -1,7 +1,7 @@
 include(Catch)
 # Shared Catch2 main and test helpers.
 add_library(aidrive_test_main STATIC support/catch_main.cpp support/sim_helpers.cpp
-            support/alloc_counter.cpp support/cli_helpers.cpp)
+            support/alloc_counter.cpp support/cli_helpers.cpp support/jacobian_check.cpp)
 target_compile_options(aidrive_test_main PRIVATE ${AIDRIVE_WARNINGS})
 target_link_libraries(aidrive_test_main PUBLIC Catch2::Catch2 aidrive_engine aidrive_analysis aidrive_generic
                       aidrive_ai aidrive_plant)

@@ -9,6 +9,7 @@ Layer::Layer(const Params& p) : m_(parse_layer_model(p)), w_(m_) {
   state_size_ = lx + lv + m_.n_a;
   dx_ = Vector::Zero(state_size_);
   if (discrete()) set_sample_time(SampleTime::discrete(m_.rate));
+  else linear_part();
 
   in_prior_ =
       add_input("prior", m_.n_x);
@@ -86,6 +87,68 @@ void Layer::update(const Context& c, VecMap xd_next) {
   xd_next += dx_ / m_.rate;  // forward Euler, h = 1/rate
   auto a = xd_next.tail(m_.n_a);
   a = a.cwiseMax(m_.a_min).cwiseMin(m_.a_max);  // clamp the state: no windup
+}
+
+// The columns of the linear maps, from the layer equations applied to unit
+// vectors (exact: no constant term); the actions' rows without the bounds.
+void Layer::linear_part() {
+  const int ly = m_.len(m_.n_y), n = state_size_, nx = m_.n_x, nv = m_.n_v;
+  flow_x_ = Eigen::MatrixXd::Zero(n, n);
+  flow_prior_ = Eigen::MatrixXd::Zero(n, nx);
+  flow_y_ = Eigen::MatrixXd::Zero(n, ly);
+  flow_below_ = Eigen::MatrixXd::Zero(n, nv);
+  up_x_ = Eigen::MatrixXd::Zero(nx, n);
+  up_prior_ = Eigen::MatrixXd::Zero(nx, nx);
+  grad_a_ = Vector::Zero(m_.n_a);
+  Vector x(n), eta(nx), y(ly), below(nv), dx(n), up(nx);
+  auto column = [&](Eigen::MatrixXd& flow, Eigen::MatrixXd* up_of, Vector& v, int j) {
+    x.setZero(), eta.setZero(), y.setZero(), below.setZero();
+    v[j] = 1.0;
+    layer_rhs(m_, x, eta, y, below, w_, dx);
+    dx.tail(m_.n_a) = -m_.kappa_a * w_.dF_da;  // a' = -kappa_a dF/da, unbounded
+    flow.col(j) = dx;
+    layer_up(m_, w_, up);
+    if (up_of) up_of->col(j) = up;
+  };
+  for (int j = 0; j < n; ++j) column(flow_x_, &up_x_, x, j);
+  for (int j = 0; j < nx; ++j) column(flow_prior_, &up_prior_, eta, j);
+  for (int j = 0; j < ly; ++j) column(flow_y_, nullptr, y, j);
+  for (int j = 0; j < nv; ++j) column(flow_below_, nullptr, below, j);
+}
+
+// The linear maps, with an action's rows zero where it is held on a bound
+// (layer_flow) and its output's derivative zero outside the bounds (the clamp);
+// F_h is quadratic: its gradient is dF/dmu_x~ (eq. 4.14, 5.5), Pi_v eps_v,
+// up (in eta) and Pi_y eps_y (in y), from the errors output() left in w_.
+void Layer::jacobian(const Context& c, BlockJacobian& J) {
+  const int lx = m_.len(m_.n_x), lv = m_.len(m_.n_v), na = m_.n_a;
+  const auto a = c.xc.segment(lx + lv, na);
+  J.dx_dx = flow_x_;
+  J.dx_du[in_prior_] = flow_prior_;
+  if (in_y_ >= 0) J.dx_du[in_y_] = flow_y_;
+  if (in_below_ >= 0) J.dx_du[in_below_] = flow_below_;
+  layer_dF_da(m_, w_, grad_a_);
+  for (int i = 0; i < na; ++i) {
+    const double rate = -m_.kappa_a * grad_a_[i];
+    const bool held = (a[i] >= m_.a_max[i] && rate > 0) || (a[i] <= m_.a_min[i] && rate < 0);
+    if (!held) continue;
+    J.dx_dx.row(lx + lv + i).setZero();
+    for (auto& B : J.dx_du) B.row(lx + lv + i).setZero();
+  }
+  J.dy_dx[out_mu_x_].diagonal().setOnes();
+  if (m_.n_v > 0) {
+    J.dy_dx[out_mu_v_].middleCols(lx, lv).diagonal().setOnes();
+    J.dy_dx[out_down_].middleCols(lx, m_.n_v).diagonal().setOnes();
+  }
+  for (int i = 0; i < na; ++i)
+    J.dy_dx[out_action_](i, lx + lv + i) = a[i] >= m_.a_min[i] && a[i] <= m_.a_max[i] ? 1.0 : 0.0;
+  layer_dF_dmu_x(m_, w_, w_.dF_dmu_x);
+  J.dy_dx[out_F_].leftCols(lx) = w_.dF_dmu_x.transpose();
+  if (m_.n_v > 0) J.dy_dx[out_F_].middleCols(lx, lv) = w_.xi_v.transpose();
+  for (int j = 0; j < m_.n_x; ++j) J.dy_du_of(out_F_, in_prior_)(0, j) = -w_.xi_x[j] / m_.tau;
+  if (in_y_ >= 0) J.dy_du_of(out_F_, in_y_) = w_.xi_y.transpose();
+  J.dy_dx[out_up_] = up_x_;
+  J.dy_du_of(out_up_, in_prior_) = up_prior_;
 }
 
 BlockDoc layer_doc() {

@@ -21,6 +21,8 @@ class Layer : public Block {
   void output(const Context& c, std::span<Vector> y) override;
   void derivatives(const Context& c, VecMap dxc) override;
   void update(const Context& c, VecMap xd_next) override;
+  bool has_jacobian() const override { return !discrete(); }
+  void jacobian(const Context& c, BlockJacobian& J) override;
 
   const LayerModel& model() const { return m_; }
 
@@ -31,6 +33,7 @@ class Layer : public Block {
     return index >= 0 ? c.u(static_cast<std::size_t>(index)) : empty_;
   }
   void rhs(const Context& c, VecMap dx);
+  void linear_part();
   bool errors_fresh(const Context& c) const {
     return fresh_ && c.t == fresh_t_ && state(c).data() == fresh_x_;
   }
@@ -39,6 +42,10 @@ class Layer : public Block {
   LayerWork w_;
   Vector empty_, dx_;
   int state_size_ = 0;
+  // The flow and `up` are linear in the state and inputs (eq. 4.9, 5.2, 2.13,
+  // 5.5, 6.1, 5.4) but for the action bounds: their matrices, taken once.
+  Eigen::MatrixXd flow_x_, flow_prior_, flow_y_, flow_below_, up_x_, up_prior_;
+  Vector grad_a_;
   // output() leaves the errors of (t, state, prior, y) in w_; the engine calls
   // derivatives()/update() next at the same instant, which reuse them (block.hpp).
   bool fresh_ = false;

@@ -81,4 +81,20 @@ void Gain::output(const Context& c, std::span<Vector> y) {
   }
 }
 
+// d out / d in = k I, diag(k) or K.
+void Gain::jacobian(const Context&, BlockJacobian& J) {
+  Eigen::MatrixXd& D = J.dy_du_of(0, 0);
+  switch (kind_) {
+    case Kind::scalar:
+      D.diagonal().setConstant(k_);
+      break;
+    case Kind::elementwise:
+      D.diagonal() = k_diag_;
+      break;
+    case Kind::matrix:
+      D = K_;
+      break;
+  }
+}
+
 }  // namespace aidrive

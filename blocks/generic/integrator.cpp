@@ -83,4 +83,10 @@ void Integrator::update(const Context& c, VecMap xd_next) {
   xd_next = c.xd + h_ * c.u(0);  // forward Euler: x_{k+1} = x_k + h u_k
 }
 
+// dx/dt = in, out = x: d derivatives / d in = I, d out / d x = I.
+void Integrator::jacobian(const Context&, BlockJacobian& J) {
+  J.dx_du[0].diagonal().setOnes();
+  J.dy_dx[0].diagonal().setOnes();
+}
+
 }  // namespace aidrive

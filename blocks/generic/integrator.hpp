@@ -17,6 +17,8 @@ class Integrator : public Block {
   void initial_state(VecMap xc, VecMap xd) const override;
   void output(const Context& c, std::span<Vector> y) override;
   void derivatives(const Context& c, VecMap dxc) override;
+  bool has_jacobian() const override { return true; }
+  void jacobian(const Context& c, BlockJacobian& J) override;
   void update(const Context& c, VecMap xd_next) override;
 
  private:

@@ -74,4 +74,12 @@ void StateSpace::derivatives(const Context& c, VecMap dxc) {
   dxc.noalias() += B_ * c.u(0);
 }
 
+// The system's own matrices: dx/dt = A x + B u, y = C x + D u.
+void StateSpace::jacobian(const Context&, BlockJacobian& J) {
+  J.dx_dx = A_;
+  J.dx_du[0] = B_;
+  J.dy_dx[0] = C_;
+  J.dy_du_of(0, 0) = D_;
+}
+
 }  // namespace aidrive

@@ -55,4 +55,10 @@ void Sum::output(const Context& c, std::span<Vector> y) {
   for (std::size_t i = 0; i < signs_.size(); ++i) y[0] += signs_[i] * c.u(i);
 }
 
+// d out / d in_i = s_i I.
+void Sum::jacobian(const Context&, BlockJacobian& J) {
+  for (std::size_t i = 0; i < signs_.size(); ++i)
+    J.dy_du_of(0, static_cast<int>(i)).diagonal().setConstant(signs_[i]);
+}
+
 }  // namespace aidrive

@@ -12,6 +12,8 @@ class Sum : public Block {
   void infer_sizes(std::vector<int>& in, std::vector<int>& out) const override;
   void configure(const std::vector<int>& in, const std::vector<int>& out) override;
   void output(const Context& c, std::span<Vector> y) override;
+  bool has_jacobian() const override { return true; }
+  void jacobian(const Context& c, BlockJacobian& J) override;
 
  private:
   Params params_;

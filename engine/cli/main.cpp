@@ -257,6 +257,7 @@ int cmd_check(const std::string& file, const std::vector<std::string>& sets,
                                ? fmt::format(" (step {} s)", d.time.step)
                                : fmt::format(" (rtol {}, atol {})", d.time.rtol, d.time.atol),
                            d.time.wall_clock ? "wall" : "simulated");
+  std::cout << fmt::format("solver {}: {}\n", d.time.solver, d.time.solver_why);
   std::cout << "blocks (execution order):\n";
   for (int s : g.order) {
     const auto& slot = g.slots[s];

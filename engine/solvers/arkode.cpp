@@ -2,7 +2,7 @@
 // accurate ESDIRK table ESDIRK3(2)4L[2]SA (Kennedy and Carpenter 2016: four
 // stages, order 3 with an embedded order-2 error estimate), the whole RHS
 // implicit, Newton with the engine's Eigen dense, block-triangular linear
-// solver and a difference-quotient Jacobian, error control with time.rtol /
+// solver and the diagram's Jacobian (sundials_common.hpp), error control with time.rtol /
 // time.atol. A one-step method: a reset (ARKStepReset at a hit whose held
 // output changed) loses no history, and it restarts with the step it had.
 #include <arkode/arkode_arkstep.h>
@@ -19,6 +19,7 @@
 #include "engine/errors.hpp"
 #include "engine/simulator.hpp"
 #include "engine/solvers/solver.hpp"
+#include "engine/solvers/sundials_common.hpp"
 
 namespace aidrive {
 namespace {
@@ -45,7 +46,7 @@ class Arkode final : public Solver {
     ewt_ = N_VNew_Serial(n_, sun_);
     ark_ = ARKStepCreate(nullptr, &Arkode::ark_rhs, 0.0, nv_, sun_);
     if (!ark_ || !nv_) throw RuntimeError("could not create the ARKODE solver");
-    ARKStepSetErrHandlerFn(ark_, &Arkode::error_handler, this);
+    ARKStepSetErrHandlerFn(ark_, &sundials::Messages::handler, &messages_);
     ARKStepSetUserData(ark_, this);
     check(ARKStepSetTableNum(ark_, ARKODE_ESDIRK324L2SA_4_2_3, ARKODE_ERK_NONE), 0.0);
     check(ARKStepSStolerances(ark_, opt.rtol, opt.atol), 0.0);
@@ -53,7 +54,7 @@ class Arkode final : public Solver {
     if (opt.max_step > 0) ARKStepSetMaxStep(ark_, opt.max_step);
     jac_ = SUNDenseMatrix(n_, n_, sun_);
     use_fast_dense_ops(jac_);
-    jac_copy_ = Eigen::MatrixXd::Zero(n_, n_);
+    jac_form_.init(f, n_, stats);
     ls_ = eigen_dense_linear_solver(sun_, n_, f.jacobian_structure());
     if (!ls_) throw RuntimeError("could not create the linear solver");
     check(ARKStepSetLinearSolver(ark_, ls_, jac_), 0.0);
@@ -66,7 +67,7 @@ class Arkode final : public Solver {
     if (ARKStepGetCurrentStep(ark_, &h) == ARK_SUCCESS && h > 0) ARKStepSetInitStep(ark_, h);
     check(ARKStepReset(ark_, t0, nv_), t0);
     ARKStepGetNumSteps(ark_, &steps_at_reset_);
-    jac_given_ = false;
+    jac_form_.restarted();
     ++stats_->solver_restarts;
   }
 
@@ -107,63 +108,21 @@ class Arkode final : public Solver {
     }
   }
 
-  // Dense difference-quotient Jacobian with preallocated work space (as
-  // ARKODE's own arkLsDenseDQJac, which allocates). The first one asked for
-  // after a reset is the last one formed (a held input that jumped barely
-  // changes df/dx), at most jacobian_restarts times in a row.
-  int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, N_Vector tmp) {
-    Eigen::Map<Eigen::MatrixXd> Jm(SM_DATA_D(J), n_, n_);
-    long steps = 0;
-    ARKStepGetNumSteps(ark_, &steps);
-    if (steps == steps_at_reset_ && jac_saved_ && !jac_given_ &&
-        restarts_since_jacobian_ < jacobian_restarts) {
-      Jm = jac_copy_;
-      jac_given_ = true;
-      ++restarts_since_jacobian_;
-      return 0;
-    }
-    double* yd = N_VGetArrayPointer(y);
-    const double* fyd = N_VGetArrayPointer(fy);
-    double* ft = N_VGetArrayPointer(tmp);
-    double h = 0;
-    ARKStepGetErrWeights(ark_, ewt_);
-    ARKStepGetCurrentStep(ark_, &h);
-    const double* w = N_VGetArrayPointer(ewt_);
-    const double uround = std::numeric_limits<double>::epsilon(), srur = std::sqrt(uround);
-    const double fnorm = N_VWrmsNorm(fy, ewt_);
-    const double min_inc =
-        fnorm != 0 ? 1000 * std::abs(h) * uround * static_cast<double>(n_) * fnorm : 1.0;
-    for (int j = 0; j < n_; ++j) {
-      const double yj = yd[j];
-      const double inc = std::max(srur * std::abs(yj), min_inc / w[j]);
-      yd[j] += inc;
-      const int flag = f_->rhs(t, yd, ft);
-      yd[j] = yj;
-      if (flag != 0) return flag;
-      double* col = SM_COLUMN_D(J, j);
-      for (int i = 0; i < n_; ++i) col[i] = (ft[i] - fyd[i]) / inc;
-    }
-    jac_copy_ = Jm;
-    jac_saved_ = true;
-    jac_given_ = true;
-    restarts_since_jacobian_ = 0;
-    ++stats_->jacobians;
-    return 0;
-  }
-
   static int ark_jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user,
                           N_Vector tmp1, N_Vector, N_Vector) {
     auto* self = static_cast<Arkode*>(user);
     try {
-      return self->jacobian(t, y, fy, J, tmp1);
+      long steps = 0;
+      double h = 0;
+      ARKStepGetNumSteps(self->ark_, &steps);
+      ARKStepGetCurrentStep(self->ark_, &h);
+      ARKStepGetErrWeights(self->ark_, self->ewt_);
+      return self->jac_form_.form(t, y, fy, J, tmp1, steps == self->steps_at_reset_, self->ewt_,
+                                  h);
     } catch (...) {
       self->rhs_error_ = std::current_exception();
       return -1;
     }
-  }
-
-  static void error_handler(int, const char* module, const char* function, char* msg, void* user) {
-    static_cast<Arkode*>(user)->message_ = fmt::format("{} ({}): {}", function, module, msg);
   }
 
   void check(int flag, double t) {
@@ -171,20 +130,10 @@ class Arkode final : public Solver {
     if (rhs_error_) std::rethrow_exception(rhs_error_);
     std::string culprit = f_->failure();
     if (culprit.empty() && ark_ && ARKStepGetEstLocalErrors(ark_, ele_) == ARK_SUCCESS &&
-        ARKStepGetErrWeights(ark_, ewt_) == ARK_SUCCESS) {
-      const double* e = N_VGetArrayPointer(ele_);
-      const double* w = N_VGetArrayPointer(ewt_);
-      int worst = 0;
-      for (int i = 1; i < n_; ++i)
-        if (std::abs(e[i] * w[i]) > std::abs(e[worst] * w[worst])) worst = i;
-      culprit = "largest local error in " + f_->describe_state(worst);
-    }
-    throw RuntimeError(fmt::format("solver arkode failed at t = {} s: {}{}", t,
-                                   message_.empty() ? fmt::format("flag {}", flag) : message_,
-                                   culprit.empty() ? "" : "; " + culprit));
+        ARKStepGetErrWeights(ark_, ewt_) == ARK_SUCCESS)
+      culprit = sundials::largest_local_error(*f_, ele_, ewt_);
+    sundials::fail("arkode", t, flag, messages_.last, culprit);
   }
-
-  static constexpr int jacobian_restarts = 4;
 
   OdeSystem* f_ = nullptr;
   RunStats* stats_ = nullptr;
@@ -192,14 +141,12 @@ class Arkode final : public Solver {
   SUNContext sun_ = nullptr;
   N_Vector nv_ = nullptr, ele_ = nullptr, ewt_ = nullptr;
   SUNMatrix jac_ = nullptr;
-  Eigen::MatrixXd jac_copy_;
-  bool jac_saved_ = false, jac_given_ = false;
-  int restarts_since_jacobian_ = 0;
+  sundials::Jacobian jac_form_;
   long steps_at_reset_ = 0;
   SUNLinearSolver ls_ = nullptr;
   void* ark_ = nullptr;
   std::exception_ptr rhs_error_;
-  std::string message_;
+  sundials::Messages messages_;
 };
 
 }  // namespace

@@ -1,7 +1,7 @@
 // The cvode-bdf and cvode-adams solvers: SUNDIALS CVODE (variable order and
 // step, error control with time.rtol / time.atol) with the engine's Eigen
-// dense, block-triangular linear solver and a difference-quotient Jacobian
-// that survives restarts. A multistep method: every reset() is a CVodeReInit.
+// dense, block-triangular linear solver and the diagram's Jacobian
+// (sundials_common.hpp), reused across a restart. A multistep method: every reset() is a CVodeReInit.
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
 #include <fmt/format.h>
@@ -17,6 +17,7 @@
 #include "engine/errors.hpp"
 #include "engine/simulator.hpp"
 #include "engine/solvers/solver.hpp"
+#include "engine/solvers/sundials_common.hpp"
 
 namespace aidrive {
 namespace {
@@ -45,7 +46,7 @@ class Cvode final : public Solver {
     ewt_ = N_VNew_Serial(n_, sun_);
     cvode_ = CVodeCreate(lmm_, sun_);
     if (!cvode_ || !nv_) throw RuntimeError("could not create the CVODE solver");
-    CVodeSetErrHandlerFn(cvode_, &Cvode::error_handler, this);
+    CVodeSetErrHandlerFn(cvode_, &sundials::Messages::handler, &messages_);
     check(CVodeInit(cvode_, &Cvode::cvode_rhs, 0.0, nv_), 0.0);
     check(CVodeSStolerances(cvode_, opt.rtol, opt.atol), 0.0);
     CVodeSetUserData(cvode_, this);
@@ -53,7 +54,7 @@ class Cvode final : public Solver {
     if (opt.max_step > 0) CVodeSetMaxStep(cvode_, opt.max_step);
     jac_ = SUNDenseMatrix(n_, n_, sun_);
     use_fast_dense_ops(jac_);
-    jac_copy_ = Eigen::MatrixXd::Zero(n_, n_);
+    jac_form_.init(f, n_, stats);
     ls_ = eigen_dense_linear_solver(sun_, n_, f.jacobian_structure());
     if (!ls_) throw RuntimeError("could not create the linear solver");
     check(CVodeSetLinearSolver(cvode_, ls_, jac_), 0.0);
@@ -63,7 +64,7 @@ class Cvode final : public Solver {
   void reset(double t0) override {
     collect_counters();  // CVodeReInit zeroes them
     check(CVodeReInit(cvode_, t0, nv_), t0);
-    jac_given_ = false;
+    jac_form_.restarted();
     ++stats_->solver_restarts;
   }
 
@@ -103,90 +104,31 @@ class Cvode final : public Solver {
     }
   }
 
-  // Dense difference-quotient Jacobian, as CVODE's own (cvLsDenseDQJac) but
-  // with preallocated work space: CVODE's allocates a vector on every call.
-  int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, N_Vector tmp) {
-    const Eigen::Index n = n_;
-    Eigen::Map<Eigen::MatrixXd> Jm(SM_DATA_D(J), n, n);
-    // Right after a restart CVODE always asks for a new Jacobian. A discrete
-    // input that jumped barely changes df/dx, so the last one is handed back
-    // (at most jacobian_restarts times in a row, and never twice in one
-    // interval: if Newton then fails, CVODE asks again and gets a fresh one).
-    long steps = 0;
-    CVodeGetNumSteps(cvode_, &steps);
-    if (steps == 0 && jac_saved_ && !jac_given_ && restarts_since_jacobian_ < jacobian_restarts) {
-      Jm = jac_copy_;
-      jac_given_ = true;
-      ++restarts_since_jacobian_;
-      return 0;
-    }
-    double* yd = N_VGetArrayPointer(y);
-    const double* fyd = N_VGetArrayPointer(fy);
-    double* ft = N_VGetArrayPointer(tmp);
-    double h = 0;
-    CVodeGetErrWeights(cvode_, ewt_);
-    CVodeGetCurrentStep(cvode_, &h);
-    const double* w = N_VGetArrayPointer(ewt_);
-    const double uround = std::numeric_limits<double>::epsilon(), srur = std::sqrt(uround);
-    const double fnorm = N_VWrmsNorm(fy, ewt_);
-    const double min_inc =
-        fnorm != 0 ? 1000 * std::abs(h) * uround * static_cast<double>(n_) * fnorm : 1.0;
-    for (int j = 0; j < n_; ++j) {
-      const double yj = yd[j];
-      const double inc = std::max(srur * std::abs(yj), min_inc / w[j]);
-      yd[j] += inc;
-      int flag = f_->rhs(t, yd, ft);
-      yd[j] = yj;
-      if (flag != 0) return flag;
-      double* col = SM_COLUMN_D(J, j);
-      for (int i = 0; i < n_; ++i) col[i] = (ft[i] - fyd[i]) / inc;
-    }
-    jac_copy_ = Jm;
-    jac_saved_ = true;
-    jac_given_ = true;  // this interval has its fresh one
-    restarts_since_jacobian_ = 0;
-    ++stats_->jacobians;
-    return 0;
-  }
-
   static int cvode_jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user,
                             N_Vector tmp1, N_Vector, N_Vector) {
     auto* self = static_cast<Cvode*>(user);
     try {
-      return self->jacobian(t, y, fy, J, tmp1);
+      long steps = 0;
+      double h = 0;
+      CVodeGetNumSteps(self->cvode_, &steps);
+      CVodeGetCurrentStep(self->cvode_, &h);
+      CVodeGetErrWeights(self->cvode_, self->ewt_);
+      return self->jac_form_.form(t, y, fy, J, tmp1, steps == 0, self->ewt_, h);
     } catch (...) {
       self->rhs_error_ = std::current_exception();
       return -1;
     }
   }
 
-  static void error_handler(int, const char* module, const char* function, char* msg, void* user) {
-    static_cast<Cvode*>(user)->message_ = fmt::format("{} ({}): {}", function, module, msg);
-  }
-
   void check(int flag, double t) {
     if (flag >= 0) return;
     if (rhs_error_) std::rethrow_exception(rhs_error_);
-    std::string culprit;
-    if (!f_->failure().empty()) {
-      culprit = f_->failure();
-    } else if (cvode_ && CVodeGetEstLocalErrors(cvode_, ele_) == CV_SUCCESS &&
-               CVodeGetErrWeights(cvode_, ewt_) == CV_SUCCESS) {
-      // The state component with the largest weighted local error names the block.
-      double* e = N_VGetArrayPointer(ele_);
-      double* w = N_VGetArrayPointer(ewt_);
-      int worst = 0;
-      for (int i = 1; i < n_; ++i)
-        if (std::abs(e[i] * w[i]) > std::abs(e[worst] * w[worst])) worst = i;
-      culprit = "largest local error in " + f_->describe_state(worst);
-    }
-    throw RuntimeError(fmt::format("solver {} failed at t = {} s: {}{}", name_, t,
-                                   message_.empty() ? fmt::format("flag {}", flag) : message_,
-                                   culprit.empty() ? "" : "; " + culprit));
+    std::string culprit = f_->failure();
+    if (culprit.empty() && cvode_ && CVodeGetEstLocalErrors(cvode_, ele_) == CV_SUCCESS &&
+        CVodeGetErrWeights(cvode_, ewt_) == CV_SUCCESS)
+      culprit = sundials::largest_local_error(*f_, ele_, ewt_);
+    sundials::fail(name_, t, flag, messages_.last, culprit);
   }
-
-  // ~50 steps: CVODE's own Jacobian reuse limit.
-  static constexpr int jacobian_restarts = 4;
 
   const int lmm_;
   const char* const name_;
@@ -196,13 +138,11 @@ class Cvode final : public Solver {
   SUNContext sun_ = nullptr;
   N_Vector nv_ = nullptr, ele_ = nullptr, ewt_ = nullptr;
   SUNMatrix jac_ = nullptr;
-  Eigen::MatrixXd jac_copy_;                    // the last Jacobian formed, df/dx
-  bool jac_saved_ = false, jac_given_ = false;  // jac_given_: one handed out since the restart
-  int restarts_since_jacobian_ = 0;
+  sundials::Jacobian jac_form_;
   SUNLinearSolver ls_ = nullptr;
   void* cvode_ = nullptr;
   std::exception_ptr rhs_error_;
-  std::string message_;
+  sundials::Messages messages_;
 };
 
 }  // namespace

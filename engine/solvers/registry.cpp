@@ -2,6 +2,7 @@
 // message's list, the CLI's --help and `aidrive check` all read this list.
 #include <fmt/format.h>
 
+#include "engine/diagram.hpp"
 #include "engine/errors.hpp"
 #include "engine/solvers/solver.hpp"
 
@@ -58,6 +59,39 @@ const SolverInfo& find_solver(const std::string& name, std::string* note) {
       return find_solver(a.name);
     }
   throw InputError(fmt::format("unknown solver '{}'; expected {}", name, solver_names()));
+}
+
+bool discrete_output_drives_continuous_state(const Diagram& d) {
+  const int n = static_cast<int>(d.slots.size());
+  std::vector<std::vector<int>> consumers(n);
+  for (int s = 0; s < n; ++s)
+    for (const auto& src : d.slots[s].sources) consumers[src.first].push_back(s);
+  auto discrete = [&](int s) { return d.slots[s].block->sample_time().is_discrete(); };
+  for (int s = 0; s < n; ++s) {
+    if (!discrete(s)) continue;
+    std::vector<int> stack = consumers[s], seen(n, 0);
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      if (seen[c] || discrete(c)) continue;  // a discrete block holds its output: a path ends
+      seen[c] = 1;
+      if (d.slots[c].xc_size > 0) return true;
+      stack.insert(stack.end(), consumers[c].begin(), consumers[c].end());
+    }
+  }
+  return false;
+}
+
+// The rule, in one place (docs/engine.md, "The default solver").
+SolverChoice default_solver(const Diagram& d) {
+  if (d.xc_total == 0) return {&find_solver("cvode-bdf"), "no continuous state: no solver runs"};
+  if (discrete_output_drives_continuous_state(d))
+    return {&find_solver("cvode-bdf"),
+            "a discrete output drives continuous states (a reset at every hit that changes "
+            "it): cvode-bdf, the fastest error-controlled solver measured on such diagrams"};
+  return {&find_solver("cvode-bdf"),
+          "the default for a diagram whose continuous states no discrete output drives "
+          "(no resets at the hits): variable-order BDF keeps its history"};
 }
 
 }  // namespace aidrive

@@ -1,7 +1,7 @@
 // The rosenbrock2 solver: the Rosenbrock-W method of rosenbrock2.hpp at the
 // fixed time.step (shortened so that an interval between hits is a whole
-// number of equal steps), with a forward-difference Jacobian refreshed every
-// few steps. One-step: a hit costs no restart.
+// number of equal steps), with the diagram's Jacobian refreshed every few
+// steps. One-step: a hit costs no restart.
 #include "engine/solvers/rosenbrock2.hpp"
 
 #include <fmt/format.h>
@@ -57,14 +57,20 @@ class Rosenbrock2Solver final : public Solver {
   void collect_counters() override { stats_->linear_setups = method_->factorisations; }
 
  private:
-  // Forward-difference Jacobian of the whole RHS at (t, y), and its derivative
-  // in t (within the interval: held discrete outputs do not move); y is restored.
+  // The diagram's Jacobian at (t, y) (or a forward difference of the whole
+  // RHS, time.jacobian: difference), and the RHS's forward difference in t
+  // (within the interval: held discrete outputs do not move); y is restored.
   bool jacobian(double t, double h, Eigen::VectorXd& y) {
     if (f_->rhs(t, y.data(), f0_jac_.data()) != 0) return false;
     const double dt = 1e-3 * h;
     if (f_->rhs(t + dt, y.data(), f_jac_.data()) != 0) return false;
     method_->time_derivative() = (f_jac_ - f0_jac_) / dt;
     Eigen::MatrixXd& J = method_->jacobian();
+    if (!f_->difference_jacobian()) {
+      if (f_->jacobian(t, y.data(), J.data()) != 0) return false;
+      ++stats_->jacobians;
+      return true;
+    }
     const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
     for (Eigen::Index j = 0; j < y.size(); ++j) {
       const double yj = y[j];

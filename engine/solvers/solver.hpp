@@ -34,6 +34,12 @@ class OdeSystem {
   /// The block structure of df/dx: groups of states whose derivatives depend
   /// only on their own group and earlier ones (for a blocked LU).
   virtual BlockTriangular jacobian_structure() const = 0;
+  /// J = df/dx at (t, x), column-major, size() square: the diagram's Jacobian
+  /// assembled from the blocks' (engine/diagram_jacobian.hpp). 0: done;
+  /// nonzero: not finite (recoverable, like rhs()). Not counted as RHS evaluations.
+  virtual int jacobian(double t, const double* x, double* J) = 0;
+  /// The solver should difference the whole RHS instead (time.jacobian: difference).
+  virtual bool difference_jacobian() const = 0;
   /// Which block state i belongs to: "block 'p' (type), state 3".
   virtual std::string describe_state(int i) const = 0;
 };
@@ -75,5 +81,19 @@ const std::vector<const SolverInfo*>& solvers();
 const SolverInfo& find_solver(const std::string& name, std::string* note = nullptr);
 /// "cvode-bdf, cvode-adams, rosenbrock2 or euler"
 std::string solver_names();
+
+class Diagram;
+/// The solver a diagram runs with when its time section names none, and why
+/// (the default rule, docs/engine.md "The default solver"): one of the
+/// error-controlled solvers, chosen by whether a discrete output drives a
+/// continuous state (a hit then changes the ODE's input: a reset).
+struct SolverChoice {
+  const SolverInfo* solver;
+  std::string why;
+};
+SolverChoice default_solver(const Diagram& d);
+/// Does a discrete block's output reach, through continuous blocks only, a
+/// block with continuous state?
+bool discrete_output_drives_continuous_state(const Diagram& d);
 
 }  // namespace aidrive

@@ -9,6 +9,7 @@
 #include "blocks/ai/kinematic_map.hpp"
 #include "engine/errors.hpp"
 #include "tests/ai/fixture.hpp"
+#include "tests/support/jacobian_check.hpp"
 #include "tests/support/sim_helpers.hpp"
 
 using namespace aidrive;
@@ -250,4 +251,43 @@ log: {{rate: 10, signals: [L.mu_x, L.free_energy]}}
     // The equilibrium is not the prior: the observations pull the beliefs away from eta.
     CHECK((Eigen::Vector2d(mu0, mu1) - eta).norm() > 0.5);
   }
+}
+
+TEST_CASE("a continuous layer's Jacobian matches central differences, bounds included",
+          "[ai][layer][jacobian]") {
+  std::mt19937 rng(7);
+  Layer top = layer({{"n_x", num(3)},
+                     {"order", num(2)},
+                     {"tau", num(0.7)},
+                     {"n_y", num(1)},
+                     {"G_y", mat(Eigen::RowVector3d(0.5, 0, 1))},
+                     {"n_v", num(2)},
+                     {"G_v", mat(random_matrix(rng, 2, 3))},
+                     {"dy_dv", mat(Eigen::RowVector2d(1, -1))},
+                     {"pi_x", num(2)},
+                     {"c", num(0.5)}});
+  Layer bottom = layer({{"n_x", num(2)},
+                        {"order", num(3)},
+                        {"n_y", num(2)},
+                        {"n_a", num(2)},
+                        {"kappa_a", num(3)},
+                        {"a_min", num(-1)},
+                        {"a_max", num(1)}});
+  for (Layer* l : {&top, &bottom}) {
+    REQUIRE(l->has_jacobian());
+    std::vector<int> sizes;  // a layer declares every output size
+    for (const auto& p : l->outputs()) sizes.push_back(p.size);
+    for (int k = 0; k < 10; ++k) {
+      std::vector<Vector> u;
+      for (const auto& p : l->inputs()) u.push_back(uniform_vector(rng, p.size, -2.0, 2.0));
+      // Actions up to half beyond their bounds: clamped outputs, held flows.
+      const Vector x = uniform_vector(rng, l->continuous_state_size(), -1.5, 1.5);
+      std::string where;
+      const double err = jacobian_error(*l, sizes, u, x, Vector(), 0.0, where);
+      INFO(where);
+      CHECK(err < 1e-6);
+    }
+  }
+  Layer discrete = layer({{"n_x", num(2)}, {"order", num(1)}, {"rate", num(500)}});
+  CHECK_FALSE(discrete.has_jacobian());  // no continuous state: the engine never asks
 }

@@ -7,6 +7,12 @@
 // with the overrides of diagrams/experiments/thesis_experiments.yaml, no log.
 //
 //   bench_closed_loop [repetitions (default 3)] [duration s (default 6, the experiments')]
+//                     [jacobian: blocks (default) or difference] [loops: all (default) or arkode]
+//
+// `difference` sets time.jacobian: difference (the implicit solvers difference the
+// whole diagram instead of assembling the blocks' Jacobians), to measure what the
+// block Jacobians change; `arkode` adds the 500 Hz loop and continuous beliefs under
+// ARKODE, to compare it with CVODE (the default-solver rule, docs/engine.md).
 //
 // Prints a Markdown section (scripts/bench.sh assembles docs/PERFORMANCE.md):
 // per case the median CPU time of this process over the repetitions (the
@@ -44,6 +50,8 @@ struct Experiment {
 int main(int argc, char** argv) {
   const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   const double duration = argc > 2 ? std::atof(argv[2]) : 6.0;
+  const std::string jacobian = argc > 3 ? argv[3] : "blocks";
+  const bool with_arkode = argc > 4 && std::string(argv[4]) == "arkode";
   const auto diagrams =
       (std::filesystem::path(__FILE__).parent_path() / "../../diagrams").lexically_normal();
   Registry registry;
@@ -66,11 +74,15 @@ int main(int argc, char** argv) {
   struct Loop {
     std::string name, include, solver;  // solver "" = the diagram's (cvode-bdf)
   };
-  const std::vector<Loop> loops = {
+  std::vector<Loop> loops = {
       {"500 Hz discrete, CVODE", "tuning/loop_500hz.yaml", ""},
       {"500 Hz discrete, rosenbrock2 0.5 ms", "tuning/loop_500hz.yaml", "rosenbrock2"},
       {"continuous, CVODE", "tuning/loop_continuous.yaml", ""},
   };
+  if (with_arkode) {
+    loops.push_back({"500 Hz discrete, arkode", "tuning/loop_500hz.yaml", "arkode"});
+    loops.push_back({"continuous, arkode", "tuning/loop_continuous.yaml", "arkode"});
+  }
 
   fmt::print("## Closed loop: the thesis' 8 experiments (bench_closed_loop)\n\n");
   fmt::print(
@@ -85,9 +97,10 @@ int main(int argc, char** argv) {
       "Rosenbrock-W method: no restarts at the hits; its logs agree with CVODE's to 0.25 % of "
       "each signal's range on these diagrams, see docs/engine.md). Median of {} "
       "runs; RTF = simulated time / CPU time of this process (one core); wall in brackets. "
-      "Solver counters of one run: restarts, steps, RHS evaluations (those of the "
-      "finite-difference Jacobians included), Jacobians, LU factorisations.\n\n",
-      duration, repetitions);
+      "Solver counters of one run: restarts, steps, RHS evaluations, Jacobians (time.jacobian: "
+      "{}; assembled from the blocks' own, which costs no RHS evaluation, or with difference "
+      "one RHS evaluation per state, counted), LU factorisations.\n\n",
+      duration, repetitions, jacobian);
   fmt::print(
       "| experiment | loop | CPU [s] | RTF CPU (wall) | restarts | steps | RHS evals | Jacobians "
       "| LU |\n");
@@ -104,6 +117,7 @@ int main(int argc, char** argv) {
         overrides.push_back(parse_override("time.solver=" + loop.solver));
         overrides.push_back(parse_override("time.step=0.0005"));
       }
+      overrides.push_back(parse_override("time.jacobian=" + jacobian));
       overrides.push_back(parse_override(fmt::format("time.duration={}", duration)));
       std::vector<double> walls, cpus;
       RunStats stats;

@@ -1,9 +1,12 @@
 // Integration accuracy of the engine's solvers on systems with known solutions.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <catch2/catch.hpp>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "engine/csv_log.hpp"
 #include "engine/errors.hpp"
 #include "engine/loader.hpp"
 #include "engine/simulator.hpp"
@@ -234,4 +237,94 @@ log: {rate: 20, signals: [sys.out]}
     }
     CHECK(worst < 1e-6);  // measured: CVODE 3e-10, arkode 1.1e-7
   }
+}
+
+namespace {
+struct ThesisRun {
+  aidrive::LoadedDiagram d;
+  std::unique_ptr<aidrive::Simulator> sim;
+  aidrive::MemoryLog log;
+};
+
+// The hierarchical thesis diagram, sensor noise off, the command stepping at 0.05 s.
+std::unique_ptr<ThesisRun> run_hierarchical(const std::vector<std::string>& more) {
+  std::vector<aidrive::Override> overrides;
+  for (const char* s : {"plant.encoder_noise=0", "plant.gyro_noise=0", "plant.accel_noise=0",
+                        "cmd.time=0.05", "time.duration=0.3"})
+    overrides.push_back(aidrive::parse_override(s));
+  for (const auto& s : more) overrides.push_back(aidrive::parse_override(s));
+  auto r = std::make_unique<ThesisRun>();
+  r->d = aidrive::load_diagram_file(aidrive::test::source_path("diagrams/hierarchical.yaml"),
+                                    aidrive::test::all_blocks(), overrides);
+  r->sim = std::make_unique<aidrive::Simulator>(*r->d.diagram, r->d.time);
+  r->sim->set_log(&r->log, r->d.log);
+  r->sim->run();
+  return r;
+}
+}  // namespace
+
+TEST_CASE("the assembled diagram Jacobian matches central differences of the thesis diagram",
+          "[engine][solver][jacobian]") {
+  // Continuous beliefs: both layers' states with the plant's (analytic blocks:
+  // layers, motors, drivetrain, contact, chassis; differenced: the plant's small
+  // wiring blocks); the 500 Hz loop: the plant's alone.
+  for (const std::vector<std::string>& loop :
+       {std::vector<std::string>{"top.rate=~", "bottom.rate=~"}, std::vector<std::string>{}}) {
+    INFO((loop.empty() ? "500 Hz loop" : "continuous beliefs"));
+    auto r = run_hierarchical(loop);
+    const Eigen::MatrixXd assembled = r->sim->jacobian();
+    const Eigen::MatrixXd difference = r->sim->jacobian(true);
+    REQUIRE(assembled.rows() > 0);
+    REQUIRE(assembled.rows() == difference.rows());
+    double worst = 0;
+    for (Eigen::Index j = 0; j < assembled.cols(); ++j)
+      for (Eigen::Index i = 0; i < assembled.rows(); ++i)
+        worst = std::max(worst, std::abs(assembled(i, j) - difference(i, j)) /
+                                    std::max(1.0, std::abs(difference(i, j))));
+    CHECK(worst < 1e-4);
+  }
+}
+
+namespace {
+// The largest |a - b| of any signal, relative to its range in b (at least 1e-6).
+double largest_relative_difference(const aidrive::MemoryLog& a, const aidrive::MemoryLog& b) {
+  REQUIRE(a.rows() == b.rows());
+  double worst = 0;
+  for (const auto& name : a.columns()) {
+    const auto& x = a.column(name);
+    const auto& y = b.column(name);
+    const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
+    for (std::size_t k = 0; k < x.size(); ++k)
+      worst = std::max(worst, std::abs(x[k] - y[k]) / std::max(*hi - *lo, 1e-6));
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("a run with the assembled Jacobian agrees with one that differences the diagram",
+          "[engine][solver][jacobian]") {
+  // Continuous beliefs: every state's Jacobian is assembled (layers and plant).
+  const std::vector<std::string> beliefs = {"top.rate=~", "bottom.rate=~", "time.atol=1e-12"};
+  auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), beliefs.begin(), beliefs.end());
+    return run_hierarchical(more);
+  };
+  const auto reference = with({"time.rtol=1e-10"});
+  for (const char* solver : {"cvode-bdf", "arkode"}) {
+    INFO(solver);
+    const std::string s = std::string("time.solver=") + solver;
+    const auto assembled = with({s, "time.rtol=1e-8"});
+    const auto difference = with({s, "time.rtol=1e-8", "time.jacobian=difference"});
+    CHECK(assembled->sim->stats().jacobians > 0);
+    // Both within their tolerance of the same solution (measured: CVODE 3.6e-7
+    // assembled, 3.5e-7 differenced; ARKODE 4.7e-6 and 6.2e-7: Newton stops at its
+    // own tolerance, so another Jacobian gives other iterates within it).
+    CHECK(largest_relative_difference(assembled->log, reference->log) < 1e-5);
+    CHECK(largest_relative_difference(difference->log, reference->log) < 1e-5);
+  }
+  // rosenbrock2 at a fixed step: the same method, so nearly the same numbers.
+  const auto assembled = with({"time.solver=rosenbrock2", "time.step=0.0005"});
+  const auto difference =
+      with({"time.solver=rosenbrock2", "time.step=0.0005", "time.jacobian=difference"});
+  CHECK(largest_relative_difference(assembled->log, difference->log) < 1e-5);
 }

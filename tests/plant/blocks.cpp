@@ -13,6 +13,7 @@
 #include "plant/planar_chassis.hpp"
 #include "plant/wheel_contact.hpp"
 #include "tests/plant/harness.hpp"
+#include "tests/support/jacobian_check.hpp"
 
 using namespace aidrive;
 using namespace aidrive::test;
@@ -263,4 +264,63 @@ TEST_CASE("imu: adds its bias, and its noise repeats with the seed", "[plant]") 
   CHECK(std::abs(a.outputs[0][0] - 1.5) < 0.1);
   CHECK(a.outputs[0][1] == Approx(2.1));  // no accelerometer noise configured
   CHECK(a.outputs[0][2] == Approx(2.8));
+}
+
+namespace {
+// jacobian() against central differences at `draws` random states and inputs,
+// each element uniform in [-scale_i, scale_i] (inputs) or [-state_scale, state_scale].
+void check_jacobian_at_random_points(BlockHarness& h, const std::vector<double>& input_scale,
+                                     const Vector& state_scale, int draws = 20) {
+  std::mt19937 rng(13);
+  REQUIRE(h.block->has_jacobian());
+  std::vector<int> sizes;
+  for (const auto& y : h.outputs) sizes.push_back(static_cast<int>(y.size()));
+  for (int k = 0; k < draws; ++k) {
+    for (std::size_t i = 0; i < h.inputs.size(); ++i)
+      h.inputs[i] = uniform_vector(rng, h.inputs[i].size(), -input_scale[i], input_scale[i]);
+    for (Eigen::Index j = 0; j < h.xc.size(); ++j)
+      h.xc[j] = uniform_vector(rng, 1, -state_scale[j], state_scale[j])[0];
+    std::string where;
+    const double err = jacobian_error(*h.block, sizes, h.inputs, h.xc, h.xd, 0.0, where);
+    INFO("draw " << k << ": " << where);
+    CHECK(err < 1e-5);
+  }
+}
+}  // namespace
+
+TEST_CASE("dc_motor, drivetrain and planar_chassis: their Jacobians match central differences",
+          "[plant][jacobian]") {
+  BlockHarness motor(std::make_unique<DcMotor>(motor_params()), {2, 2});
+  check_jacobian_at_random_points(motor, {1.5, 30.0}, Vector::Constant(2, 20.0));
+  BlockHarness drive(std::make_unique<Drivetrain>(params("drivetrain",
+                                                         {{"motor_inertia", num(0.02)},
+                                                          {"wheel_inertia", num(0.005)},
+                                                          {"stiffness", num(30)},
+                                                          {"damping", num(0.3)},
+                                                          {"viscous", num(0.02)},
+                                                          {"coulomb", num(0.4)},
+                                                          {"coulomb_speed", num(0.05)}})),
+                     {2, 2});
+  Vector drive_scale(8);
+  drive_scale << 0.2, 0.2, 5, 5, 0.05, 0.05, 10, 10;  // w_1 about the Coulomb corner
+  check_jacobian_at_random_points(drive, {2.0, 2.0}, drive_scale);
+  BlockHarness chassis(std::make_unique<PlanarChassis>(
+                           params("planar_chassis", {{"mass", num(10)}, {"yaw_inertia", num(0.5)}})),
+                       {3});
+  check_jacobian_at_random_points(chassis, {50.0}, Vector::Constant(6, 3.0));
+}
+
+TEST_CASE("wheel_contact: its Jacobian matches central differences, sticking and sliding",
+          "[plant][jacobian]") {
+  for (double exponent : {2.0, 1.5}) {
+    INFO("stribeck_exponent " << exponent);
+    Params p = contact_params();
+    p.set("stribeck_exponent", num(exponent));
+    BlockHarness contact(std::make_unique<WheelContact>(p), {2, 3});
+    // Slip from 0 to ~0.3 m/s: across v_s = 0.01 (Stribeck) and v_d = 0.05 (sigma1 fading).
+    check_jacobian_at_random_points(contact, {1.0, 0.1}, Vector::Constant(4, 1e-4));
+    check_jacobian_at_random_points(contact, {0.05, 0.005}, Vector::Constant(4, 1e-5));
+  }
+  BlockHarness suspended(std::make_unique<WheelContact>(contact_params(true)), {2, 3});
+  check_jacobian_at_random_points(suspended, {1.0, 0.1}, Vector::Constant(4, 1e-4), 3);
 }
