@@ -151,7 +151,9 @@ TEST_CASE("aidrive check gives the old solver name ros2 its new name and one dep
                         Contains("warning: --set time.solver=ros2: time.solver: solver 'ros2' is "
                                  "deprecated"));
   CHECK(r.out.find("deprecated") == r.out.rfind("deprecated"));
-  CHECK_THAT(sh("check " + example("damped_oscillator.yaml")).out, !Contains("deprecated"));
+  const auto named = sh("check " + example("damped_oscillator.yaml")).out;
+  CHECK_THAT(named, !Contains("deprecated"));
+  CHECK_THAT(named, Contains("solver cvode-bdf: time.solver\n"));  // the choice and why
 }
 
 TEST_CASE("run --help and check --help list every registered solver", "[cli][solver]") {

@@ -328,3 +328,41 @@ TEST_CASE("a run with the assembled Jacobian agrees with one that differences th
       with({"time.solver=rosenbrock2", "time.step=0.0005", "time.jacobian=difference"});
   CHECK(largest_relative_difference(assembled->log, difference->log) < 1e-5);
 }
+
+TEST_CASE("without time.solver the default rule picks the solver and says why",
+          "[engine][solver]") {
+  const std::string hybrid = R"(
+time: {duration: 1.0}
+blocks:
+  cmd: {type: step, time: 0.31}
+  u:   {type: zoh, rate: 20}
+  g:   {type: gain, k: 2}
+  sys: {type: state_space, A: [[-1]], B: [[1]], C: [[1]]}
+wires: [cmd.out -> u.in, u.out -> g.in, g.out -> sys.in]
+)";
+  const auto& registry = aidrive::test::all_blocks();
+  // A discrete output reaches a continuous state through a continuous gain.
+  auto d = aidrive::load_diagram_string(hybrid, registry);
+  CHECK(aidrive::discrete_output_drives_continuous_state(*d.diagram));
+  CHECK(d.time.solver == aidrive::default_solver(*d.diagram).solver->name);
+  CHECK_THAT(d.time.solver_why, Catch::Contains("a discrete output drives continuous states"));
+  // The same plant driven by the continuous step alone: no discrete output reaches it.
+  std::string continuous = hybrid;
+  continuous.replace(continuous.find("u.out -> g.in"), 13, "cmd.out -> g.in");
+  auto c = aidrive::load_diagram_string(continuous, registry);
+  CHECK_FALSE(aidrive::discrete_output_drives_continuous_state(*c.diagram));
+  CHECK_THAT(c.time.solver_why, Catch::Contains("no discrete output drives"));
+  // A discrete block that holds the path (a zoh after a zoh) still drives it; one
+  // that only reads the state does not.
+  std::string reads = continuous;
+  reads.replace(reads.find("wires: ["), 8, "wires: [sys.out -> u2.in, ");
+  reads.replace(reads.find("blocks:\n"), 8, "blocks:\n  u2: {type: zoh, rate: 10}\n");
+  CHECK_FALSE(aidrive::discrete_output_drives_continuous_state(
+      *aidrive::load_diagram_string(reads, registry).diagram));
+  // Named: the diagram's own choice, whatever the rule says.
+  std::string named = hybrid;
+  named.replace(named.find("{duration: 1.0}"), 15, "{duration: 1.0, solver: arkode}");
+  auto n = aidrive::load_diagram_string(named, registry);
+  CHECK(n.time.solver == "arkode");
+  CHECK(n.time.solver_why == "time.solver");
+}
