@@ -14,9 +14,11 @@ option(AIDRIVE_WITH_ROS2 "Build the ROS 2 I/O block over Cyclone DDS (plant/ros2
 option(AIDRIVE_WITH_PYTHON "Build the Python package (python/) when pybind11 and Python 3 are found" ON)
 option(AIDRIVE_TESTS "Build the tests" ON)
 option(AIDRIVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# Precompiled headers: Eigen (and Catch2 in the tests) are most of the compile time of a
-# translation unit here, and CI builds the tree twice (normal and ASan) from scratch.
-option(AIDRIVE_PCH "Precompile the heavy third-party headers (Eigen, Catch2) per target" ON)
+# Precompiled headers: Eigen is most of the compile time of a translation unit here, and CI
+# builds the tree twice (normal and ASan) from scratch. Libraries only: in the tests, gcc 12
+# with a precompiled Catch2 and Eigen reported false -Warray-bounds in libstdc++ and lost
+# <cmath> under ROS's include paths.
+option(AIDRIVE_PCH "Precompile Eigen for each library" ON)
 option(AIDRIVE_FUZZ "Build the libFuzzer target tests/fuzz (clang++ only; its own build dir)" OFF)
 # CI sets this (scripts/setup.sh, scripts/test.sh): what a developer's build may skip
 # with a warning (ROS 1 missing, heap-allocation counting unavailable) is an error here,

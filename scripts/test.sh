@@ -36,9 +36,11 @@ if [ "${AIDRIVE_SANITIZERS:-1}" != 0 ]; then
   stage "2/3 tests under ASan + UBSan (build-asan)"
   # -O1 -g1 without NDEBUG: assertions (Eigen's index and size checks among them)
   # stay on, and it compiles in about 60 % of the time of -O2 -g.
+  # No precompiled headers here nor in build-fuzz: they change what gcc and clang warn
+  # about, and only build/ (-O2, gcc) has been checked with them.
   [ -f build-asan/CMakeCache.txt ] ||
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-      -DAIDRIVE_SANITIZE=ON -DAIDRIVE_WITH_ROS=OFF -DAIDRIVE_WITH_ROS2=OFF -DAIDRIVE_WITH_PYTHON=OFF
+      -DAIDRIVE_SANITIZE=ON -DAIDRIVE_PCH=OFF -DAIDRIVE_WITH_ROS=OFF -DAIDRIVE_WITH_ROS2=OFF -DAIDRIVE_WITH_PYTHON=OFF
   # Also in a build-asan configured before the ROS 2 block or the Python package existed
   # (the options are ON by default): the DDS and Python tests run in build/ only (an
   # ASan-instrumented extension would need the sanitizer runtime preloaded into python3).
@@ -61,7 +63,7 @@ if ((fuzz_seconds > 0)); then
   stage "3/3 fuzzing the diagram loader for ${fuzz_seconds} s (build-fuzz)"
   [ -f build-fuzz/CMakeCache.txt ] ||
     cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
-      -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DAIDRIVE_FUZZ=ON -DAIDRIVE_TESTS=OFF -DAIDRIVE_WITH_ROS=OFF \
+      -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DAIDRIVE_FUZZ=ON -DAIDRIVE_PCH=OFF -DAIDRIVE_TESTS=OFF -DAIDRIVE_WITH_ROS=OFF \
       -DAIDRIVE_WITH_ROS2=OFF -DAIDRIVE_WITH_PYTHON=OFF
   grep -q '^AIDRIVE_WITH_PYTHON:BOOL=OFF' build-fuzz/CMakeCache.txt ||
     cmake -S . -B build-fuzz -DAIDRIVE_WITH_PYTHON=OFF >/dev/null

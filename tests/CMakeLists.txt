@@ -19,7 +19,6 @@ function(aidrive_test_area area)
   if(sources)
     add_executable(test_${area} ${sources})
     target_compile_options(test_${area} PRIVATE ${AIDRIVE_WARNINGS})
-    aidrive_precompile(test_${area} <catch2/catch.hpp>)
     target_link_libraries(test_${area} PRIVATE aidrive_test_main ${ARGN})
     add_dependencies(test_${area} aidrive)
     catch_discover_tests(test_${area} TEST_PREFIX "${area}: " WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -24,7 +24,9 @@ class Layer : public Block {
   /// [mu_x~, mu_v~, a], named as the outputs that carry them: "mu_x[5]", "mu_v[0]", "a[1]".
   std::string continuous_state_name(int i) const override { return state_name(i); }
   std::string discrete_state_name(int i) const override { return state_name(i); }
-  bool has_jacobian() const override { return !discrete(); }
+  /// Analytic only for the linear model (tau, G_y, G_v): a nonlinear one (f, g_y, g_v)
+  /// is differenced by the engine.
+  bool has_jacobian() const override { return !discrete() && !m_.f && !m_.g_y && !m_.g_v; }
   void jacobian(const Context& c, BlockJacobian& J) override;
 
   const LayerModel& model() const { return m_; }

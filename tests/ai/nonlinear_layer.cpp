@@ -12,6 +12,8 @@
 
 #include "blocks/ai/layer.hpp"
 #include "engine/errors.hpp"
+#include "engine/loader.hpp"
+#include "engine/simulator.hpp"
 #include "tests/ai/fixture.hpp"
 #include "tests/support/sim_helpers.hpp"
 
@@ -226,4 +228,25 @@ TEST_CASE("the pendulum example's layer recovers the angle and the angular veloc
   CHECK(swing > 3.0);  // still swinging
   CHECK(theta < 0.06);
   CHECK(omega < 0.3);
+}
+
+TEST_CASE("a nonlinear layer leaves its Jacobian to the engine's differences, so the assembled "
+          "diagram Jacobian stays exact",
+          "[ai][nonlinear][jacobian]") {
+  // The layer's analytic Jacobian is that of the linear model (tau, G_y, G_v); with
+  // f, g_y or g_v as expressions the engine differences the layer instead.
+  const LoadedDiagram d = load_diagram_file(source_path("examples/nonlinear_pendulum.yaml"),
+                                            all_blocks(), {{"time.duration", "1"}});
+  Simulator sim(*d.diagram, d.time);
+  sim.run();
+  const Eigen::MatrixXd assembled = sim.jacobian();
+  const Eigen::MatrixXd difference = sim.jacobian(true);
+  REQUIRE(assembled.rows() == difference.rows());
+  REQUIRE(assembled.rows() > 2);  // the pendulum's state and the layer's beliefs
+  double worst = 0;
+  for (Eigen::Index j = 0; j < assembled.cols(); ++j)
+    for (Eigen::Index i = 0; i < assembled.rows(); ++i)
+      worst = std::max(worst, std::abs(assembled(i, j) - difference(i, j)) /
+                                  std::max(1.0, std::abs(difference(i, j))));
+  CHECK(worst < 1e-4);
 }

@@ -244,11 +244,12 @@ log: {rate: 10}
 
 TEST_CASE("an ill-scaled plant that breaks CVODE's Newton iteration is named with the time",
           "[hardening][numerical]") {
-  // x1' = 1e306 x2: the difference-quotient Jacobian overflows, so the
-  // corrector cannot converge even at the smallest step.
+  // x1' = 1e306 x2: the difference-quotient Jacobian (time.jacobian: difference;
+  // state_space's own is exact) overflows, so the corrector cannot converge even
+  // at the smallest step.
   std::string dir;
   const auto r = run_cli("ill_scaled", R"(
-time: {bound: 1.0e308, duration: 10, solver: cvode-bdf}
+time: {bound: 1.0e308, duration: 10, solver: cvode-bdf, jacobian: difference}
 blocks:
   u: {type: constant, value: 1}
   ramp: {type: state_space, A: [[0, 1.0e306], [0, 0]], B: [[0], [1]], C: [[0, 1]]}
