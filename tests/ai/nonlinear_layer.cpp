@@ -15,6 +15,7 @@
 #include "engine/loader.hpp"
 #include "engine/simulator.hpp"
 #include "tests/ai/fixture.hpp"
+#include "tests/support/jacobian_check.hpp"
 #include "tests/support/sim_helpers.hpp"
 
 using namespace aidrive;
@@ -243,10 +244,5 @@ TEST_CASE("a nonlinear layer leaves its Jacobian to the engine's differences, so
   const Eigen::MatrixXd difference = sim.jacobian(true);
   REQUIRE(assembled.rows() == difference.rows());
   REQUIRE(assembled.rows() > 2);  // the pendulum's state and the layer's beliefs
-  double worst = 0;
-  for (Eigen::Index j = 0; j < assembled.cols(); ++j)
-    for (Eigen::Index i = 0; i < assembled.rows(); ++i)
-      worst = std::max(worst, std::abs(assembled(i, j) - difference(i, j)) /
-                                  std::max(1.0, std::abs(difference(i, j))));
-  CHECK(worst < 1e-4);
+  CHECK(worst_entry_difference(assembled, difference) < 1e-4);
 }

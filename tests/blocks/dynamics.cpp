@@ -191,24 +191,6 @@ TEST_CASE("state_space rejects a wire that does not match B") {
                  Contains("size 2"));
 }
 
-namespace {
-// jacobian() against central differences at a few random states and inputs.
-double worst_jacobian_error(Harness& h, int draws = 5) {
-  std::mt19937 rng(3);
-  REQUIRE(h.block().has_jacobian());
-  double worst = 0.0;
-  for (int k = 0; k < draws; ++k) {
-    for (auto& u : h.u) u = uniform_vector(rng, u.size(), -2.0, 2.0);
-    h.xc = uniform_vector(rng, h.xc.size(), -2.0, 2.0);
-    std::string where;
-    worst = std::max(worst, jacobian_error(h.block(), h.out_sizes(), h.u, h.xc, h.xd, 0.0, where));
-    INFO(where);
-    CHECK(worst < 1e-6);
-  }
-  return worst;
-}
-}  // namespace
-
 TEST_CASE("state_space and integrator: their Jacobians match central differences", "[jacobian]") {
   for (bool with_d : {false, true}) {
     auto h = Harness::of<StateSpace>(oscillator(with_d));

@@ -1,6 +1,10 @@
 #include "tests/blocks/harness.hpp"
 
+#include "tests/support/jacobian_check.hpp"
+
+#include <algorithm>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 namespace aidrive::test {
@@ -86,6 +90,21 @@ Vector Harness::hit(double t) {
   Vector out = output(t);
   update(t);
   return out;
+}
+
+double worst_jacobian_error(Harness& h, int draws) {
+  std::mt19937 rng(3);
+  REQUIRE(h.block().has_jacobian());
+  double worst = 0.0;
+  for (int k = 0; k < draws; ++k) {
+    for (auto& u : h.u) u = uniform_vector(rng, u.size(), -2.0, 2.0);
+    h.xc = uniform_vector(rng, h.xc.size(), -2.0, 2.0);
+    std::string where;
+    worst = std::max(worst, jacobian_error(h.block(), h.out_sizes(), h.u, h.xc, h.xd, 0.0, where));
+    INFO(where);
+    CHECK(worst < 1e-6);
+  }
+  return worst;
 }
 
 }  // namespace aidrive::test

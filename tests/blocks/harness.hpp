@@ -73,4 +73,8 @@ class Harness {
   Vector dxc_, xd_next_;  // preallocated, so that calls allocate nothing here
 };
 
+/// The block's jacobian() against central differences (tests/support/jacobian_check) at
+/// `draws` random states and inputs in [-2, 2], each checked to 1e-6; the worst error.
+double worst_jacobian_error(Harness& h, int draws = 5);
+
 }  // namespace aidrive::test

@@ -11,6 +11,7 @@
 #include "engine/loader.hpp"
 #include "engine/simulator.hpp"
 #include "engine/solvers/solver.hpp"
+#include "tests/support/jacobian_check.hpp"
 #include "tests/support/sim_helpers.hpp"
 
 using aidrive::test::run_yaml;
@@ -276,12 +277,7 @@ TEST_CASE("the assembled diagram Jacobian matches central differences of the the
     const Eigen::MatrixXd difference = r->sim->jacobian(true);
     REQUIRE(assembled.rows() > 0);
     REQUIRE(assembled.rows() == difference.rows());
-    double worst = 0;
-    for (Eigen::Index j = 0; j < assembled.cols(); ++j)
-      for (Eigen::Index i = 0; i < assembled.rows(); ++i)
-        worst = std::max(worst, std::abs(assembled(i, j) - difference(i, j)) /
-                                    std::max(1.0, std::abs(difference(i, j))));
-    CHECK(worst < 1e-4);
+    CHECK(aidrive::test::worst_entry_difference(assembled, difference) < 1e-4);
   }
 }
 

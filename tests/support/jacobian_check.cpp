@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace aidrive::test {
@@ -110,6 +111,14 @@ Vector uniform_vector(std::mt19937& rng, Eigen::Index n, double lo, double hi) {
   Vector v(n);
   for (Eigen::Index i = 0; i < n; ++i) v[i] = d(rng);
   return v;
+}
+
+double worst_entry_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  double worst = 0;
+  for (Eigen::Index j = 0; j < a.cols(); ++j)
+    for (Eigen::Index i = 0; i < a.rows(); ++i)
+      worst = std::max(worst, std::abs(a(i, j) - b(i, j)) / std::max(1.0, std::abs(b(i, j))));
+  return worst;
 }
 
 }  // namespace aidrive::test

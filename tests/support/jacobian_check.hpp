@@ -18,6 +18,10 @@ namespace aidrive::test {
 double jacobian_error(Block& b, const std::vector<int>& out, const std::vector<Vector>& u,
                       const Vector& xc, const Vector& xd, double t, std::string& where);
 
+/// The largest |a - b| of any entry, relative to max(1, |b|): two Jacobians of a
+/// diagram (assembled and differenced) compared.
+double worst_entry_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+
 /// Uniform in [lo, hi] per element.
 Vector uniform_vector(std::mt19937& rng, Eigen::Index n, double lo, double hi);
 
