@@ -73,10 +73,26 @@ TEST_CASE("the predicted growth rate of the kappa_v = 10 loop matches a long sim
   for (std::size_t i = 0; i < layout.size(); ++i)
     if (layout[i].name == "top.mu_v[1]") nudged[static_cast<Eigen::Index>(i)] += 1e-12;
   sim.set_state_vector(nudged);
+  // The deviation of the blocks' states from rest (the held outputs, which the state
+  // vector holds only for blocks that do not hit at that instant, left out).
+  const auto deviation = [&] {
+    const Vector x = sim.state_vector();
+    const auto now = sim.state_layout();
+    double sum = 0;
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      if (now[i].kind == StateElement::Kind::held) continue;
+      for (std::size_t j = 0; j < layout.size(); ++j)
+        if (layout[j].name == now[i].name) {
+          const double d = x[static_cast<Eigen::Index>(i)] - rest[static_cast<Eigen::Index>(j)];
+          sum += d * d;
+        }
+    }
+    return std::sqrt(sum);
+  };
   sim.advance(0.1);  // the fastest mode takes over
-  const double a1 = (sim.state_vector() - rest).norm();
+  const double a1 = deviation();
   sim.advance(0.15);
-  const double a2 = (sim.state_vector() - rest).norm();
+  const double a2 = deviation();
   const double measured = std::log(a2 / a1) / 0.15;
   INFO("predicted " << r.growth_rate << " 1/s, measured " << measured << " 1/s");
   CHECK(a2 < 1e-2);  // still small: a linear regime
