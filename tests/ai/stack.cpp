@@ -22,15 +22,6 @@ std::string read(const std::string& relative) {
   return s.str();
 }
 
-RunResult run_file(const std::string& relative, const std::vector<Override>& overrides = {}) {
-  LoadedDiagram d = load_diagram_file(source_path(relative), all_blocks(), overrides);
-  RunResult result;
-  Simulator sim(*d.diagram, d.time);
-  sim.set_log(&result.log, d.log);
-  result.stats = sim.run();
-  return result;
-}
-
 double last(const RunResult& r, const std::string& column) {
   return r.log.column(column).back();
 }

@@ -282,18 +282,8 @@ TEST_CASE("the assembled diagram Jacobian matches central differences of the the
 }
 
 namespace {
-// The largest |a - b| of any signal, relative to its range in b (at least 1e-6).
-double largest_relative_difference(const aidrive::MemoryLog& a, const aidrive::MemoryLog& b) {
-  REQUIRE(a.rows() == b.rows());
-  double worst = 0;
-  for (const auto& name : a.columns()) {
-    const auto& x = a.column(name);
-    const auto& y = b.column(name);
-    const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
-    for (std::size_t k = 0; k < x.size(); ++k)
-      worst = std::max(worst, std::abs(x[k] - y[k]) / std::max(*hi - *lo, 1e-6));
-  }
-  return worst;
+double largest_relative_difference(const aidrive::MemoryLog& other, const aidrive::MemoryLog& reference) {
+  return aidrive::test::largest_difference(reference, other).relative;
 }
 }  // namespace
 

@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <regex>
+#include <stdexcept>
 
 #include "blocks/ai/register.hpp"
 #include "blocks/generic/register.hpp"
@@ -74,6 +77,40 @@ RunResult run_yaml(const std::string& yaml, const std::vector<Override>& given) 
   sim.set_log(&result.log, d.log);
   result.stats = sim.run();
   return result;
+}
+
+RunResult run_file(const std::string& relative, const std::vector<std::string>& sets) {
+  std::vector<Override> overrides;
+  for (const auto& s : sets) overrides.push_back(parse_override(s));
+  LoadedDiagram d = load_diagram_file(source_path(relative), all_blocks(), overrides);
+  RunResult result;
+  Simulator sim(*d.diagram, d.time);
+  sim.set_log(&result.log, d.log);
+  result.stats = sim.run();
+  return result;
+}
+
+std::vector<std::string> plus(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+LogDifference largest_difference(const MemoryLog& reference, const MemoryLog& other) {
+  if (reference.columns() != other.columns() || reference.rows() != other.rows())
+    throw std::invalid_argument(fmt::format(
+        "largest_difference: logs of {} and {} columns, {} and {} rows", reference.columns().size(),
+        other.columns().size(), reference.rows(), other.rows()));
+  LogDifference worst;
+  for (const auto& name : reference.columns()) {
+    const auto& x = reference.column(name);
+    const auto& y = other.column(name);
+    const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+    double d = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) d = std::max(d, std::abs(x[k] - y[k]));
+    d /= std::max(*hi - *lo, 1e-6);
+    if (d > worst.relative) worst = {d, name};
+  }
+  return worst;
 }
 
 std::string source_path(const std::string& relative) {

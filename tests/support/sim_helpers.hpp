@@ -23,6 +23,22 @@ struct RunResult {
 /// section, or every output at 100 Hz when it has none).
 RunResult run_yaml(const std::string& yaml, const std::vector<Override>& overrides = {});
 
+/// Loads the source tree's file `relative` with the overrides `sets` ("key=value", as
+/// with --set) and runs it to its duration.
+RunResult run_file(const std::string& relative, const std::vector<std::string>& sets = {});
+
+/// The overrides `a` followed by `b`.
+std::vector<std::string> plus(std::vector<std::string> a, const std::vector<std::string>& b);
+
+/// Two runs' logs, the signal where they differ most.
+struct LogDifference {
+  double relative = 0;  ///< largest |other - reference| over the run, over the reference's range
+  std::string column;
+};
+/// Compares every column of two logs of the same diagram (same columns and rows
+/// required), each relative to its range in `reference` (at least 1e-6).
+LogDifference largest_difference(const MemoryLog& reference, const MemoryLog& other);
+
 /// The deliberate fault of the mutation check (tests/mutation/run.sh): the overrides in
 /// the environment variable AIDRIVE_MUTATION ("key=value", several separated by ';')
 /// that apply to the diagram text `yaml`: a `block.param` override only when the

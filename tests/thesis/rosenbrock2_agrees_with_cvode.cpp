@@ -10,49 +10,15 @@
 #include <cmath>
 
 #include "engine/csv_log.hpp"
-#include "engine/loader.hpp"
 #include "tests/support/sim_helpers.hpp"
 
 using namespace aidrive;
 
 namespace {
-test::RunResult run_file(const std::string& file, const std::vector<std::string>& sets) {
-  std::vector<Override> overrides;
-  for (const auto& s : sets) overrides.push_back(parse_override(s));
-  LoadedDiagram d = load_diagram_file(test::source_path(file), test::all_blocks(), overrides);
-  test::RunResult r;
-  Simulator sim(*d.diagram, d.time);
-  sim.set_log(&r.log, d.log);
-  r.stats = sim.run();
-  return r;
-}
-
-struct Difference {
-  double relative = 0;  ///< largest |a - b| over the run, over the signal's range in a
-  std::string column;
-};
-
-// The signal whose logs differ most, relative to its range (at least 1e-6).
-Difference largest_difference(const MemoryLog& a, const MemoryLog& b) {
-  REQUIRE(a.columns() == b.columns());
-  REQUIRE(a.rows() == b.rows());
-  Difference worst;
-  for (const auto& name : a.columns()) {
-    const auto& x = a.column(name);
-    const auto& y = b.column(name);
-    const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
-    double d = 0;
-    for (std::size_t k = 0; k < x.size(); ++k) d = std::max(d, std::abs(x[k] - y[k]));
-    d /= std::max(*hi - *lo, 1e-6);
-    if (d > worst.relative) worst = {d, name};
-  }
-  return worst;
-}
-
-std::vector<std::string> plus(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
+using test::largest_difference;
+using test::plus;
+using test::LogDifference;
+using test::run_file;
 
 const std::vector<std::string> continuous_beliefs = {"top.rate=~", "bottom.rate=~"};
 const std::vector<std::string> rosenbrock2_at_half_ms = {"time.solver=rosenbrock2",
@@ -105,7 +71,7 @@ TEST_CASE(
     const auto cvode = run_file(c.file, c.continuous);
     const auto rosenbrock2 = run_file(c.file, plus(c.continuous, rosenbrock2_at_half_ms));
     CHECK(rosenbrock2.stats.solver_restarts == 0);
-    const Difference d = largest_difference(cvode.log, rosenbrock2.log);
+    const LogDifference d = largest_difference(cvode.log, rosenbrock2.log);
     INFO(d.column << " differs by " << d.relative << " of its range");
     CHECK(d.relative <= c.bound);
   }
@@ -131,7 +97,7 @@ TEST_CASE(
   for (double h : {6.25e-5, 3.125e-5, 1.5625e-5}) {
     const auto rosenbrock2 =
         run_file(file, plus(base, {"time.solver=rosenbrock2", fmt::format("time.step={}", h)}));
-    const Difference d = largest_difference(reference.log, rosenbrock2.log);
+    const LogDifference d = largest_difference(reference.log, rosenbrock2.log);
     UNSCOPED_INFO("step " << h << ": " << d.column << " differs by " << d.relative);
     errors.push_back(d.relative);
   }
