@@ -86,6 +86,8 @@ void Expression::configure(const std::vector<int>& in, const std::vector<int>&) 
   const expr::Symbols s = expr::symbols(params_, variables(in));
   y_.emplace(expr::compile_parameter(params_, "y", s));
   if (n_x_ > 0) dx_.emplace(expr::compile_parameter(params_, "dx", s));
+  dy_dz_ = Eigen::MatrixXd::Zero(n_y_, y_->program().inputs());
+  if (n_x_ > 0) dx_dz_ = Eigen::MatrixXd::Zero(n_x_, dx_->program().inputs());
 }
 
 bool Expression::feedthrough(int, int in) const {
@@ -117,16 +119,25 @@ void Expression::derivatives(const Context& c, VecMap dxc) {
   dx_->values(dxc.data());
 }
 
-void Expression::output_jacobian(const Context& c, Eigen::MatrixXd& J) {
-  J.resize(n_y_, y_->program().inputs());
-  load(c, *y_);
-  y_->jacobian(y_scratch_.data(), J.data(), static_cast<int>(J.rows()));
+void Expression::split(const Context& c, const Eigen::MatrixXd& dz, Eigen::MatrixXd* d_du,
+                       Eigen::MatrixXd& d_dx) const {
+  Eigen::Index column = 0;
+  for (std::size_t i = 0; i < input_names_.size(); ++i) {
+    const Eigen::Index m = c.u(i).size();
+    d_du[i] = dz.middleCols(column, m);
+    column += m;
+  }
+  d_dx = dz.middleCols(column, n_x_);
 }
 
-void Expression::state_jacobian(const Context& c, Eigen::MatrixXd& J) {
-  J.resize(n_x_, dx_->program().inputs());
+void Expression::jacobian(const Context& c, BlockJacobian& J) {
+  load(c, *y_);
+  y_->jacobian(y_scratch_.data(), dy_dz_.data(), static_cast<int>(dy_dz_.rows()));
+  split(c, dy_dz_, J.dy_du.data(), J.dy_dx[0]);  // the one output y: dy_du[0 * inputs + i]
+  if (n_x_ == 0) return;
   load(c, *dx_);
-  dx_->jacobian(scratch_.data(), J.data(), static_cast<int>(J.rows()));
+  dx_->jacobian(scratch_.data(), dx_dz_.data(), static_cast<int>(dx_dz_.rows()));
+  split(c, dx_dz_, J.dx_du.data(), J.dx_dx);
 }
 
 }  // namespace aidrive

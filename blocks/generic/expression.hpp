@@ -22,16 +22,17 @@ class Expression : public Block {
   void initial_state(VecMap xc, VecMap xd) const override;
   void output(const Context& c, std::span<Vector> y) override;
   void derivatives(const Context& c, VecMap dxc) override;
-
-  /// The Jacobians at c (after configure): dy/dz and dx'/dz, where
-  /// z = [every input, in the order of `inputs`; x; t] (rows: outputs / states).
-  /// Kept as plain functions of the block; not called by the engine.
-  void output_jacobian(const Context& c, Eigen::MatrixXd& J);
-  void state_jacobian(const Context& c, Eigen::MatrixXd& J);
+  /// Exact partial derivatives by the tape's automatic differentiation.
+  bool has_jacobian() const override { return true; }
+  void jacobian(const Context& c, BlockJacobian& J) override;
 
  private:
   std::vector<expr::Variable> variables(const std::vector<int>& sizes) const;
   void load(const Context& c, expr::Evaluator& e) const;
+  /// The columns of dz (z = [every input, in the order of `inputs`; x; t]) split
+  /// into d/du for each input and d/dx; t's column is not needed.
+  void split(const Context& c, const Eigen::MatrixXd& dz, Eigen::MatrixXd* d_du,
+             Eigen::MatrixXd& d_dx) const;
 
   Params params_;
   std::vector<std::string> input_names_;
@@ -40,6 +41,7 @@ class Expression : public Block {
   Vector x0_;
   std::optional<expr::Evaluator> y_, dx_;
   Vector scratch_, y_scratch_;  // values beside the Jacobians
+  Eigen::MatrixXd dy_dz_, dx_dz_;  // sized at configure()
 };
 
 }  // namespace aidrive

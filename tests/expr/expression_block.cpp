@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "engine/errors.hpp"
+#include "engine/simulator.hpp"
+#include "tests/support/jacobian_check.hpp"
 #include "tests/support/sim_helpers.hpp"
 
 using namespace aidrive;
@@ -90,19 +92,48 @@ TEST_CASE("an expression block's Jacobians are those of its expressions", "[expr
   c.t = 0.0;
   c.inputs = inputs;
   new (&c.xc) ConstVecMap(x.data(), 2);
-  Eigen::MatrixXd J;
-  e.state_jacobian(c, J);  // columns: u[0], x[0], x[1], t
-  REQUIRE(J.rows() == 2);
-  REQUIRE(J.cols() == 4);
-  CHECK(J(0, 0) == 0.0);
-  CHECK(J(0, 2) == 1.0);
-  CHECK(J(1, 0) == Approx(-0.2));
-  CHECK(J(1, 1) == Approx(-std::cos(0.7)));
-  CHECK(J(1, 2) == Approx(0.3));
-  CHECK(J(1, 3) == 0.0);
-  e.output_jacobian(c, J);
-  CHECK(J(0, 0) == Approx(0.7));
-  CHECK(J(0, 1) == Approx(0.3));
+  REQUIRE(e.has_jacobian());
+  BlockJacobian J;
+  J.resize(2, {1}, {1});
+  e.jacobian(c, J);
+  // dx'/dx, dx'/du
+  CHECK(J.dx_dx(0, 0) == 0.0);
+  CHECK(J.dx_dx(0, 1) == 1.0);
+  CHECK(J.dx_dx(1, 0) == Approx(-std::cos(0.7)));
+  CHECK(J.dx_dx(1, 1) == Approx(0.3));
+  CHECK(J.dx_du[0](0, 0) == 0.0);
+  CHECK(J.dx_du[0](1, 0) == Approx(-0.2));
+  // dy/dx, dy/du
+  CHECK(J.dy_dx[0](0, 0) == Approx(0.3));
+  CHECK(J.dy_dx[0](0, 1) == 0.0);
+  CHECK(J.dy_du[0](0, 0) == Approx(0.7));
+}
+
+TEST_CASE("a diagram with a two-input expression block in a loop has the Jacobian of its differences",
+          "[expr][block][jacobian]") {
+  // The block's own partials, split by input port and chained through the gain
+  // by the engine, against whole-diagram difference quotients.
+  const LoadedDiagram d = load_diagram_string(R"(
+blocks:
+  c: {type: constant, value: [0.5, -1]}
+  e:
+    type: expression
+    inputs: [u, w]
+    dx: ["w[0] - x[0] * u[1]", "sin(x[0]) * u[0] - x[1] * w[0]"]
+    y: ["x[1] + u[0] * x[0] ^ 2"]
+    x0: [0.3, 0.2]
+  g: {type: gain, k: 2}
+wires: [c.out -> e.u, e.y -> g.in, g.out -> e.w]
+time: {duration: 0.5}
+)",
+                                              all_blocks());
+  Simulator sim(*d.diagram, d.time);
+  sim.run();
+  const Eigen::MatrixXd assembled = sim.jacobian();
+  const Eigen::MatrixXd difference = sim.jacobian(true);
+  REQUIRE(assembled.rows() == 2);
+  REQUIRE(assembled.cols() == 2);
+  CHECK(worst_entry_difference(assembled, difference) < 1e-6);
 }
 
 TEST_CASE("expression errors name the file, line and column of the offending character",
