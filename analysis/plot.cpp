@@ -252,25 +252,7 @@ void draw(const std::vector<Drawn>& panels, const std::string& png_path, const s
   }
   script += "unset multiplot\n";
 
-  const std::string program = gnuplot_program();
-  // gnuplot reads a script file many times faster than the same script on its stdin.
-  std::string script_path =
-      (std::filesystem::temp_directory_path() / "aidrive-plot-XXXXXX.gp").string();
-  const int fd = mkstemps(script_path.data(), 3);
-  if (fd < 0) throw RuntimeError("cannot create a temporary file for the gnuplot script");
-  const bool written = write(fd, script.data(), script.size()) ==
-                       static_cast<ssize_t>(script.size());
-  close(fd);
-  const int rc = written ? std::system(fmt::format("'{}' '{}' 2>&1", program, script_path).c_str())
-                         : -1;
-  std::filesystem::remove(script_path);
-  if (rc != 0)
-    throw RuntimeError(
-        fmt::format("gnuplot failed (exit status {}) drawing '{}'; is gnuplot-nox "
-                    "installed?",
-                    rc, png_path));
-  if (!std::filesystem::exists(png_path))
-    throw RuntimeError(fmt::format("gnuplot wrote no figure to '{}'", png_path));
+  run_gnuplot(script, png_path);
 }
 
 template <class Panel>
@@ -333,6 +315,28 @@ std::string gnuplot_program() {
   throw PlotterMissing(fmt::format(
       "'{}' is not on the PATH (install gnuplot-nox, or set AIDRIVE_GNUPLOT to the program)",
       name));
+}
+
+void run_gnuplot(const std::string& script, const std::string& figure_path) {
+  const std::string program = gnuplot_program();
+  // gnuplot reads a script file many times faster than the same script on its stdin.
+  std::string script_path =
+      (std::filesystem::temp_directory_path() / "aidrive-plot-XXXXXX.gp").string();
+  const int fd = mkstemps(script_path.data(), 3);
+  if (fd < 0) throw RuntimeError("cannot create a temporary file for the gnuplot script");
+  const bool written = write(fd, script.data(), script.size()) ==
+                       static_cast<ssize_t>(script.size());
+  close(fd);
+  const int rc = written ? std::system(fmt::format("'{}' '{}' 2>&1", program, script_path).c_str())
+                         : -1;
+  std::filesystem::remove(script_path);
+  if (rc != 0)
+    throw RuntimeError(
+        fmt::format("gnuplot failed (exit status {}) drawing '{}'; is gnuplot-nox "
+                    "installed?",
+                    rc, figure_path));
+  if (!std::filesystem::exists(figure_path))
+    throw RuntimeError(fmt::format("gnuplot wrote no figure to '{}'", figure_path));
 }
 
 void plot_log(const std::string& log_path, const std::vector<PlotPanel>& panels,

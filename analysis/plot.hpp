@@ -26,6 +26,11 @@ std::string terminal_for(const std::string& figure_path);
 /// Throws PlotterMissing when there is none.
 std::string gnuplot_program();
 
+/// Runs `script` (a complete gnuplot script that sets its terminal and output)
+/// through gnuplot_program() and checks that it wrote `figure_path`. Throws
+/// PlotterMissing without gnuplot, RuntimeError when gnuplot fails.
+void run_gnuplot(const std::string& script, const std::string& figure_path);
+
 /// Draws `panels` from the CSV log at `log_path` into `png_path` (a .png, .svg
 /// or .pdf file). A panel's signal "b.port" draws every element b.port[i];
 /// "b.port[i]" draws one. Throws InputError for unknown signals or an unknown

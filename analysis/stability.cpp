@@ -380,43 +380,73 @@ std::string stability_json(const StabilityResult& r) {
 ThresholdResult find_threshold(const std::string& path, const Registry& registry,
                                const std::vector<Override>& overrides, const std::string& key,
                                double lo, double hi, double tolerance,
-                               const StabilityOptions& options) {
+                               const StabilityOptions& options, int scan) {
   if (!(lo < hi) || !std::isfinite(lo) || !std::isfinite(hi) || !(tolerance > 0))
     throw InputError(fmt::format(
         "--threshold {}={}:{}: give a range LO:HI with LO < HI (and a positive tolerance)", key,
         lo, hi));
+  if (scan == 1 || scan < 0)
+    throw InputError(fmt::format("--scan {}: give at least 2 points (or 0 for none)", scan));
   ThresholdResult t;
   t.key = key;
-  auto growth = [&](double value) {
+  auto unstable_at = [&](double value, bool in_scan) {
     std::vector<Override> o = overrides;
     o.push_back({key, fmt::format("{:.17g}", value)});
     const double g = analyse_stability(path, registry, o, options).growth_rate;
-    t.samples.emplace_back(value, g);
-    return g > options.neutral_growth;  // unstable
+    t.samples.push_back({value, g, in_scan});
+    return g > options.neutral_growth;
   };
-  const bool lo_unstable = growth(lo), hi_unstable = growth(hi);
-  if (lo_unstable == hi_unstable)
+  // The starting bracket: the two ends, or the first change of verdict along the scan.
+  double a = lo, b = hi;
+  bool a_unstable = false, b_unstable = false;
+  if (scan >= 2) {
+    std::vector<bool> verdict;
+    for (int i = 0; i < scan; ++i)
+      verdict.push_back(unstable_at(lo + (hi - lo) * i / (scan - 1), true));
+    a_unstable = b_unstable = verdict.front();
+    for (int i = 1; i < scan; ++i)
+      if (verdict[i] != verdict[i - 1]) {
+        a = lo + (hi - lo) * (i - 1) / (scan - 1), b = lo + (hi - lo) * i / (scan - 1);
+        a_unstable = verdict[i - 1], b_unstable = verdict[i];
+        break;
+      }
+  } else {
+    a_unstable = unstable_at(lo, false);
+    b_unstable = unstable_at(hi, false);
+  }
+  if (a_unstable == b_unstable)
     throw InputError(fmt::format(
-        "--threshold {}: the diagram is {} at both ends ({} and {}); give a range that "
+        "--threshold {}: the diagram is {} at both ends ({} and {}){}; give a range that "
         "brackets the change",
-        key, lo_unstable ? "unstable" : "stable", lo, hi));
-  double stable = lo_unstable ? hi : lo, unstable = lo_unstable ? lo : hi;
+        key, a_unstable ? "unstable" : "stable", lo, hi,
+        scan >= 2 ? fmt::format(" and at all {} scan points", scan) : ""));
+  double stable = a_unstable ? b : a, unstable = a_unstable ? a : b;
   while (std::abs(unstable - stable) > tolerance) {
     const double mid = 0.5 * (stable + unstable);
-    (growth(mid) ? unstable : stable) = mid;
+    (unstable_at(mid, false) ? unstable : stable) = mid;
   }
   t.stable_at = stable;
   t.unstable_at = unstable;
   return t;
 }
 
+namespace {
+
+std::vector<ThresholdSample> by_value(std::vector<ThresholdSample> v) {
+  std::sort(v.begin(), v.end(), [](const ThresholdSample& a, const ThresholdSample& b) {
+    return a.value < b.value;
+  });
+  return v;
+}
+
+}  // namespace
+
 std::string threshold_text(const ThresholdResult& t) {
   std::string s = fmt::format("threshold of {}: stable at {:.6g}, unstable at {:.6g}\n", t.key,
                               t.stable_at, t.unstable_at);
   s += fmt::format("{:>14}  {:>14}\n", t.key, "growth [1/s]");
-  auto sorted = t.samples;
-  std::sort(sorted.begin(), sorted.end());
-  for (const auto& [v, g] : sorted) s += fmt::format("{:>14.6g}  {:>14.6g}\n", v, g);
+  for (const auto& p : by_value(t.samples))
+    s += fmt::format("{:>14.6g}  {:>14.6g}{}\n", p.value, p.growth_rate, p.scan ? "  (scan)" : "");
   return s;
 }
 
@@ -424,16 +454,45 @@ std::string threshold_json(const ThresholdResult& t) {
   std::string s = fmt::format("{{\n  \"key\": {},\n  \"stable_at\": {},\n  \"unstable_at\": {},\n  \"samples\": [",
                               json_string(t.key), json_number(t.stable_at), json_number(t.unstable_at));
   for (std::size_t i = 0; i < t.samples.size(); ++i)
-    s += fmt::format("{}{{\"value\": {}, \"growth_rate\": {}}}", i ? ", " : "",
-                     json_number(t.samples[i].first), json_number(t.samples[i].second));
+    s += fmt::format("{}{{\"value\": {}, \"growth_rate\": {}, \"scan\": {}}}", i ? ", " : "",
+                     json_number(t.samples[i].value), json_number(t.samples[i].growth_rate),
+                     t.samples[i].scan ? "true" : "false");
   return s + "]\n}\n";
+}
+
+std::string threshold_figure_script(const ThresholdResult& t, const std::string& figure_path) {
+  std::string scan = "$scan << EOD\n", bisection = "$bisection << EOD\n";
+  for (const auto& p : by_value(t.samples))
+    if (std::isfinite(p.growth_rate))  // no mode at all: nothing to draw
+      (p.scan ? scan : bisection) += fmt::format("{:.10g} {:.10g}\n", p.value, p.growth_rate);
+  std::string script = scan + "EOD\n" + bisection + "EOD\n";
+  script += fmt::format("set terminal {} size 900,600 noenhanced\nset output \"{}\"\n",
+                        terminal_for(figure_path), figure_path);
+  script += fmt::format(
+      "set title \"largest growth rate against {}: stable at {:.6g}, unstable at {:.6g}\"\n",
+      t.key, t.stable_at, t.unstable_at);
+  script += fmt::format("set xlabel \"{}\"\nset ylabel \"growth rate [1/s]\"\nset grid\n", t.key);
+  script += "set key left top\n";
+  script += fmt::format(
+      "set arrow from {0:.10g}, graph 0 to {0:.10g}, graph 1 nohead lc rgb \"#2060c0\" dt 2\n"
+      "set arrow from {1:.10g}, graph 0 to {1:.10g}, graph 1 nohead lc rgb \"#c00000\" dt 2\n",
+      t.stable_at, t.unstable_at);
+  const bool has_scan = scan.size() > std::string("$scan << EOD\n").size();
+  script += "plot 0 with lines lc rgb \"#888888\" title \"growth 0\"";
+  if (has_scan)
+    script += ", $scan using 1:2 with linespoints pt 7 lc rgb \"#404040\" title \"scan\"";
+  script += ", $bisection using 1:2 with points pt 2 ps 1.5 lc rgb \"#c00000\" title \"bisection\"\n";
+  return script;
+}
+
+void plot_threshold(const ThresholdResult& t, const std::string& figure_path) {
+  run_gnuplot(threshold_figure_script(t, figure_path), figure_path);
 }
 
 void plot_stability_spectrum(const StabilityResult& r, const std::string& figure_path) {
   const std::string terminal = terminal_for(figure_path);
-  const std::string program = gnuplot_program();
   const bool sampled = r.period > 0;
-  std::string script = fmt::format("set terminal {} size 800,700\nset output \"{}\"\n", terminal,
+  std::string script = fmt::format("set terminal {} size 800,700 noenhanced\nset output \"{}\"\n", terminal,
                                    figure_path);
   script += fmt::format(
       "set title \"{}: {} at t = {} s ({})\"\nset grid\nset size ratio -1\n", r.diagram,
@@ -456,16 +515,7 @@ void plot_stability_spectrum(const StabilityResult& r, const std::string& figure
     script += "set arrow from 0, graph 0 to 0, graph 1 nohead lc rgb \"#888888\"\n";
     script += "plot $modes using 1:2 with points pt 2 ps 1.5 lc rgb \"#c00000\" title \"lambda\"\n";
   }
-  const std::string script_path = figure_path + ".gp";
-  {
-    std::ofstream out(script_path);
-    out << script;
-    if (!out) throw RuntimeError(fmt::format("cannot write '{}'", script_path));
-  }
-  const int rc = std::system(fmt::format("'{}' '{}' 2>&1", program, script_path).c_str());
-  std::filesystem::remove(script_path);
-  if (rc != 0 || !std::filesystem::exists(figure_path))
-    throw RuntimeError(fmt::format("gnuplot failed (exit status {}) drawing '{}'", rc, figure_path));
+  run_gnuplot(script, figure_path);
 }
 
 }  // namespace aidrive

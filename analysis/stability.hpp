@@ -87,19 +87,32 @@ std::string stability_json(const StabilityResult& r);
 /// A threshold search along one parameter: bisection on the sign of the largest
 /// growth rate (beyond options.neutral_growth) between `lo` and `hi`, which must
 /// give different verdicts, until the bracket is narrower than `tolerance`.
+/// With `scan` >= 2, `scan` evenly spaced values from lo to hi are analysed first
+/// and the bisection starts from the first pair of neighbours whose verdicts differ.
+struct ThresholdSample {
+  double value = 0.0;        ///< the parameter
+  double growth_rate = 0.0;  ///< the largest growth rate there (1/s)
+  bool scan = false;         ///< a point of the coarse scan (else the ends or a bisection)
+};
 struct ThresholdResult {
   std::string key;                ///< "top.kappa_v"
   double stable_at = 0.0;         ///< the bracket's stable end
   double unstable_at = 0.0;       ///< the bracket's unstable end
-  /// Every value analysed with its largest growth rate (1/s), in the order tried.
-  std::vector<std::pair<double, double>> samples;
+  std::vector<ThresholdSample> samples;  ///< every value analysed, in the order tried
 };
 ThresholdResult find_threshold(const std::string& path, const Registry& registry,
                                const std::vector<Override>& overrides, const std::string& key,
                                double lo, double hi, double tolerance,
-                               const StabilityOptions& options = {});
+                               const StabilityOptions& options = {}, int scan = 0);
 std::string threshold_text(const ThresholdResult& t);
 std::string threshold_json(const ThresholdResult& t);
+
+/// The gnuplot script of the threshold figure: the largest growth rate against the
+/// parameter at every value the search analysed (scan points joined by a line,
+/// bisection points marked), the zero line and the bracket; it writes `figure_path`.
+std::string threshold_figure_script(const ThresholdResult& t, const std::string& figure_path);
+/// Draws that figure (.png, .svg or .pdf). Throws like plot_log.
+void plot_threshold(const ThresholdResult& t, const std::string& figure_path);
 
 /// The spectrum as a figure (gnuplot; .png, .svg or .pdf): eigenvalues lambda in the
 /// complex plane (1/s), or multipliers mu with the unit circle. Throws like plot_log.

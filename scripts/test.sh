@@ -3,7 +3,8 @@
 #   1. build/       ctest of the normal build (tests that need a ROS master start
 #                   their own roscore on a free loopback port and stop it by its pid);
 #   2. build-asan/  the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
-#                   (without ROS and the Python package), any report fails the test
+#                   (without ROS, the Python package and the Catch tests tagged
+#                   [no-asan], see tests/CMakeLists.txt), any report fails the test
 #                   that triggered it;
 #   3. build-fuzz/  the diagram-loader fuzzer (clang, libFuzzer) for 30 s on the
 #                   committed corpus (docs/hardening.md).

@@ -14,6 +14,12 @@ if(AIDRIVE_REQUIRE_ALL AND NOT AIDRIVE_SANITIZE)
 endif()
 
 # One test executable per area; each area's folder holds its *.cpp files.
+# Tests tagged [no-asan] (expensive end-to-end checks whose parts are tested
+# cheaply elsewhere) run in the normal build only: the sanitized build, which is
+# ~3x slower (stage 2 of scripts/test.sh), does not discover them.
+if(AIDRIVE_SANITIZE)
+  set(aidrive_test_spec TEST_SPEC "~[.]~[no-asan]")
+endif()
 function(aidrive_test_area area)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   if(sources)
@@ -22,6 +28,7 @@ function(aidrive_test_area area)
     target_link_libraries(test_${area} PRIVATE aidrive_test_main ${ARGN})
     add_dependencies(test_${area} aidrive)
     catch_discover_tests(test_${area} TEST_PREFIX "${area}: " WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         ${aidrive_test_spec}
                          PROPERTIES TIMEOUT 600)
   endif()
 endfunction()

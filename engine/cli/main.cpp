@@ -413,7 +413,8 @@ int cmd_study(const std::string& file, const std::vector<std::string>& sets,
 
 int cmd_stability(const std::string& file, const std::vector<std::string>& sets,
                   const std::vector<std::string>& plugins, double at, bool json,
-                  const std::string& figure, int max_modes, const std::string& threshold) {
+                  const std::string& figure, int max_modes, const std::string& threshold,
+                  int scan) {
   Registry registry = make_registry(plugins, file);
   StabilityOptions options;
   options.at = at;
@@ -430,8 +431,12 @@ int cmd_stability(const std::string& file, const std::vector<std::string>& sets,
           "--threshold '{}': expected block.param=LO:HI or block.param=LO:HI:TOLERANCE", threshold));
     if (n == 2) tol = 0.01 * std::abs(hi - lo);
     const ThresholdResult t = find_threshold(file, registry, parse_overrides(sets),
-                                             threshold.substr(0, eq), lo, hi, tol, options);
+                                             threshold.substr(0, eq), lo, hi, tol, options, scan);
     std::cout << (json ? threshold_json(t) : threshold_text(t));
+    if (!figure.empty()) {
+      plot_threshold(t, figure);
+      if (!json) std::cout << "figure: " << figure << "\n";
+    }
     return 0;
   }
   const StabilityResult r = analyse_stability(file, registry, parse_overrides(sets), options);
@@ -551,7 +556,7 @@ int main(int argc, char** argv) {
   double at = std::numeric_limits<double>::quiet_NaN();
   bool json = false;
   std::string figure, threshold;
-  int max_modes = 10;
+  int max_modes = 10, scan = 0;
   auto* stability = app.add_subcommand(
       "stability",
       "Linearise a diagram at time T of a deterministic run (every noise parameter 0, "
@@ -570,13 +575,18 @@ int main(int argc, char** argv) {
                       "frequency_hz, damping_ratio, eigenvalue, states [{name, weight}]}]");
   stability->add_option("--figure", figure,
                         "also draw the spectrum (.png, .svg, .pdf; gnuplot): eigenvalues in the "
-                        "complex plane, or multipliers with the unit circle");
+                        "complex plane, or multipliers with the unit circle; with --threshold, "
+                        "the largest growth rate against the parameter at every value tried");
   stability->add_option("--modes", max_modes, "how many modes to list (default 10)");
   stability->add_option("--threshold", threshold,
                         "block.param=LO:HI[:TOL]: instead, bisect the parameter between LO and "
                         "HI (which must differ in verdict) on the sign of the largest growth "
                         "rate until the bracket is narrower than TOL (default 1 % of HI - LO); "
                         "prints the bracket and every value tried with its growth rate");
+  stability->add_option("--scan", scan,
+                        "with --threshold: first analyse N evenly spaced values from LO to HI "
+                        "(drawn as a line in the figure), then bisect the first change of "
+                        "verdict between neighbours (default 0: bisect LO:HI directly)");
   stability->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
 
   try {
@@ -599,7 +609,7 @@ int main(int argc, char** argv) {
     if (*blocks) code = cmd_blocks(only, plugins);
     if (*plot) code = cmd_plot(logs, signals, labels, plot_x, out_dir, title);
     if (*study) code = cmd_study(file, sets, plugins, jobs, only_run, no_figures);
-    if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes, threshold);
+    if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes, threshold, scan);
   } catch (const InputError& e) {
     std::cerr << "aidrive: error: " << e.what() << "\n";
     code = 2;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "analysis/stability.hpp"
 #include "analysis/study.hpp"
@@ -205,4 +206,95 @@ TEST_CASE("a study's growth_rate metric is the largest growth rate of each run")
   CHECK(*out[0].values.at("growth") == Approx(std::log(0.5) / 0.1).epsilon(1e-6));
   REQUIRE(out[1].values.at("growth"));
   CHECK(*out[1].values.at("growth") == Approx(std::log(1.5) / 0.1).epsilon(1e-6));
+}
+
+namespace {
+
+// The "x y" rows of the data block `name` of a gnuplot script.
+std::vector<std::pair<double, double>> data_block_rows(const std::string& script,
+                                                       const std::string& name) {
+  std::vector<std::pair<double, double>> rows;
+  std::istringstream in(script);
+  bool inside = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line == name + " << EOD") {
+      inside = true;
+    } else if (inside && line == "EOD") {
+      break;
+    } else if (inside) {
+      std::istringstream row(line);
+      double x = 0, y = 0;
+      row >> x >> y;
+      rows.emplace_back(x, y);
+    }
+  }
+  return rows;
+}
+
+}  // namespace
+
+// The loop's gain g = -k: the multiplier 1 + g h turns unstable below g = -20 (h = 0.1 s).
+TEST_CASE("the threshold search brackets the closed-form threshold of the integrator loop, "
+          "starting from a coarse scan") {
+  namespace fs = std::filesystem;
+  const fs::path dir = aidrive::test::fresh_dir("stability_threshold");
+  std::ofstream(dir / "loop.yaml") << integrator_loop(5);
+  StabilityOptions o;
+  o.at = 0.3;
+  const ThresholdResult t =
+      find_threshold((dir / "loop.yaml").string(), all_blocks(), {}, "k.k", -32, -7, 0.5, o, 6);
+  CHECK(t.key == "k.k");
+  CHECK(t.stable_at >= -20);
+  CHECK(t.unstable_at < -20);
+  CHECK(t.stable_at - t.unstable_at <= 0.5);
+  // The scan's six points first, then the bisection inside its first change (-22, -17).
+  REQUIRE(t.samples.size() == 6 + 4);
+  for (int i = 0; i < 6; ++i) {
+    CHECK(t.samples[i].scan);
+    CHECK(t.samples[i].value == Approx(-32 + 5 * i));
+  }
+  for (std::size_t i = 6; i < t.samples.size(); ++i) {
+    CHECK_FALSE(t.samples[i].scan);
+    CHECK(t.samples[i].value > -22);
+    CHECK(t.samples[i].value < -17);
+  }
+  for (const auto& s : t.samples)
+    CHECK(s.growth_rate == Approx(std::log(std::abs(1 + 0.1 * s.value)) / 0.1).margin(1e-6));
+  // Without a scan the ends must differ in verdict.
+  CHECK_THROWS_AS(
+      find_threshold((dir / "loop.yaml").string(), all_blocks(), {}, "k.k", -10, -5, 0.5, o),
+      InputError);
+}
+
+TEST_CASE("the threshold figure draws the growth rate at every value the search analysed") {
+  namespace fs = std::filesystem;
+  const fs::path dir = aidrive::test::fresh_dir("stability_threshold_figure");
+  std::ofstream(dir / "loop.yaml") << integrator_loop(5);
+  StabilityOptions o;
+  o.at = 0.3;
+  const ThresholdResult t =
+      find_threshold((dir / "loop.yaml").string(), all_blocks(), {}, "k.k", -30, -5, 1, o, 3);
+  const std::string figure = (dir / "growth.svg").string();
+  const std::string script = threshold_figure_script(t, figure);
+  std::vector<std::pair<double, double>> scan, bisection;
+  for (const auto& s : t.samples) (s.scan ? scan : bisection).emplace_back(s.value, s.growth_rate);
+  std::sort(scan.begin(), scan.end());
+  std::sort(bisection.begin(), bisection.end());
+  const auto drawn_scan = data_block_rows(script, "$scan");
+  const auto drawn_bisection = data_block_rows(script, "$bisection");
+  REQUIRE(drawn_scan.size() == scan.size());
+  REQUIRE(drawn_bisection.size() == bisection.size());
+  CHECK(scan.size() == 3);
+  CHECK_FALSE(bisection.empty());
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    CHECK(drawn_scan[i].first == Approx(scan[i].first).epsilon(1e-9));
+    CHECK(drawn_scan[i].second == Approx(scan[i].second).epsilon(1e-9));
+  }
+  for (std::size_t i = 0; i < bisection.size(); ++i) {
+    CHECK(drawn_bisection[i].first == Approx(bisection[i].first).epsilon(1e-9));
+    CHECK(drawn_bisection[i].second == Approx(bisection[i].second).epsilon(1e-9));
+  }
+  plot_threshold(t, figure);
+  REQUIRE(fs::exists(figure));
+  CHECK(fs::file_size(figure) > 0);
 }

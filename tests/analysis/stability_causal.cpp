@@ -40,11 +40,6 @@ TEST_CASE("the 500 Hz loop with c = 1 is stable at kappa_v = 9 and unstable at 1
   CHECK(ten.fixed_point);
 }
 
-TEST_CASE("the 500 Hz loop with c = 0.1 is stable at kappa_v = 70 and unstable at 80") {
-  CHECK(causal(0.1, 70, false).stable);
-  CHECK_FALSE(causal(0.1, 80, false).stable);
-}
-
 TEST_CASE("continuous beliefs with c = 1 are stable even at kappa_v = 1000") {
   const StabilityResult r = causal(1, 1000, true);
   CHECK(r.period == Approx(0.1));  // the sensors and generalizers still sample at 20 and 70 Hz
@@ -99,22 +94,37 @@ TEST_CASE("the predicted growth rate of the kappa_v = 10 loop matches a long sim
   CHECK(measured == Approx(r.growth_rate).epsilon(0.2));
 }
 
-TEST_CASE("the threshold search on kappa_v lands between the stable and the diverging value") {
+// The end-to-end search, eight analyses of the 63-state loop (about 15 s here, some
+// 45 s under ASan): tagged [no-asan], so the sanitizer build does not discover it
+// (tests/CMakeLists.txt); the search logic itself is tested on a closed form in
+// tests/analysis/stability.cpp in both builds. The brackets are chosen so that the
+// bisection tries the study's values: with c = 1, 8 and 12, then 10 and 9; with
+// c = 0.1, 60 and 100, then 80 and 70.
+TEST_CASE("the threshold search on kappa_v lands between the stable and the diverging value, "
+          "with c = 1 and with c = 0.1", "[no-asan]") {
   const std::string path = aidrive::test::source_path("diagrams/hierarchical.yaml");
   StabilityOptions opt;
   opt.at = 0.5;
+  auto growth_at = [](const ThresholdResult& t, double value) {
+    for (const auto& s : t.samples)
+      if (s.value == value) return s.growth_rate;
+    FAIL("value " << value << " not analysed");
+    return 0.0;
+  };
   const ThresholdResult c1 =
       find_threshold(path, aidrive::test::all_blocks(), {{"plant.on_box", "true"}, {"top.c", "1"}},
-                     "top.kappa_v", 4, 20, 0.5, opt);
-  CHECK(c1.unstable_at - c1.stable_at <= 0.5);
-  CHECK(c1.stable_at < c1.unstable_at);  // stable below, unstable above
-  const double c1_threshold = 0.5 * (c1.stable_at + c1.unstable_at);
-  CHECK(c1_threshold >= 9);
-  CHECK(c1_threshold <= 10);
+                     "top.kappa_v", 8, 12, 1, opt);
+  CHECK(c1.samples.size() == 4);
+  CHECK(c1.stable_at == 9);  // stable below, unstable above
+  CHECK(c1.unstable_at == 10);
+  CHECK(growth_at(c1, 9) <= opt.neutral_growth);
+  CHECK(growth_at(c1, 10) > opt.neutral_growth);
   const ThresholdResult c01 =
       find_threshold(path, aidrive::test::all_blocks(), {{"plant.on_box", "true"}, {"top.c", "0.1"}},
-                     "top.kappa_v", 40, 100, 4, opt);
-  const double c01_threshold = 0.5 * (c01.stable_at + c01.unstable_at);
-  CHECK(c01_threshold >= 70);
-  CHECK(c01_threshold <= 80);
+                     "top.kappa_v", 60, 100, 10, opt);
+  CHECK(c01.samples.size() == 4);
+  CHECK(c01.stable_at == 70);
+  CHECK(c01.unstable_at == 80);
+  CHECK(growth_at(c01, 70) <= opt.neutral_growth);
+  CHECK(growth_at(c01, 80) > opt.neutral_growth);
 }

@@ -53,6 +53,22 @@ TEST_CASE("aidrive stability draws the spectrum", "[cli]") {
   CHECK(fs::file_size(dir + "/spectrum.svg") > 0);
 }
 
+TEST_CASE("aidrive stability --threshold --scan --figure bisects a gain and draws the growth rate against it", "[cli]") {
+  const std::string dir = aidrive::test::fresh_dir("stability_threshold_cli");
+  const auto r = aidrive::test::aidrive_cli("stability " + integrator_loop_file(dir, 5) +
+                                            " --at 0.2 --threshold k.k=-32:-7:0.5 --scan 6"
+                                            " --figure " + dir + "/growth.svg");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Contains("threshold of k.k: stable at -19.8125, unstable at -20.125"));
+  CHECK_THAT(r.out, Contains("(scan)"));
+  CHECK_THAT(r.out, Contains("figure: " + dir + "/growth.svg"));
+  CHECK(fs::file_size(dir + "/growth.svg") > 0);
+  const auto one = aidrive::test::aidrive_cli("stability " + integrator_loop_file(dir, 5) +
+                                              " --threshold k.k=-32:-7 --scan 1");
+  CHECK(one.code == 2);
+  CHECK_THAT(one.out, Contains("--scan 1"));
+}
+
 TEST_CASE("aidrive stability exits 2 on bad input, with the place, and 1 when the run diverges", "[cli]") {
   const std::string dir = aidrive::test::fresh_dir("stability_errors");
   const std::string bad = dir + "/bad.yaml";
