@@ -495,9 +495,15 @@ void plot_stability_spectrum(const StabilityResult& r, const std::string& figure
   std::string script = fmt::format("set terminal {} size 800,700 noenhanced\nset output \"{}\"\n", terminal,
                                    figure_path);
   script += fmt::format(
-      "set title \"{}: {} at t = {} s ({})\"\nset grid\nset size ratio -1\n", r.diagram,
+      "set title \"{}: {} at t = {} s ({})\"\nset grid\n", r.diagram,
       sampled ? fmt::format("Floquet multipliers over {} s", r.period) : "eigenvalues", r.at,
       r.stable ? "stable" : "unstable");
+  // Equal axes (circles look round) unless the spread is extreme (a multiplier of
+  // thousands next to the unit circle; gnuplot warns and draws a sliver).
+  double re = sampled ? 1.0 : 0.0, im = sampled ? 1.0 : 0.0;
+  for (const auto& m : r.modes)
+    re = std::max(re, std::abs(m.eigenvalue.real())), im = std::max(im, std::abs(m.eigenvalue.imag()));
+  if (im > 0 && re / im < 20 && im / re < 20) script += "set size ratio -1\n";
   script += sampled ? "set xlabel \"Re mu\"\nset ylabel \"Im mu\"\n"
                     : "set xlabel \"Re lambda [1/s]\"\nset ylabel \"Im lambda [1/s]\"\n";
   script += "$modes << EOD\n";
