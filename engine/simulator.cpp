@@ -54,6 +54,11 @@ struct Simulator::Impl final : OdeSystem {
   std::vector<std::vector<int>> consumers;  // slots that read an output of each slot
   std::unique_ptr<TimeBase> timebase;
   int log_schedule = -1;
+  // Per schedule (the log's last): its first hit at or after the instant being
+  // processed, and whether it hits there (mark_hits). Kept up to date as the ticks
+  // advance, so a step costs no integer division; recomputed after a jump.
+  std::vector<std::int64_t> due;
+  std::vector<char> hit;
   double min_period = 0.0;
   HitTrigger trigger;  // wall clock: blocks release the next hit early
   // Sources held at their value (Simulator::freeze_sources): skipped in every
@@ -134,6 +139,8 @@ struct Simulator::Impl final : OdeSystem {
     offsets.push_back(0.0);
     names.push_back("log");
     timebase = std::make_unique<TimeBase>(rates, offsets, names);
+    due.assign(rates.size(), -1);  // unknown: mark_hits computes it
+    hit.assign(rates.size(), 0);
     // The run's last tick must fit the integer time base (floor_ticks would overflow).
     const double per_second = static_cast<double>(timebase->ticks_per_second());
     if (!(opt.duration * per_second < max_ticks))
@@ -344,14 +351,39 @@ struct Simulator::Impl final : OdeSystem {
     solver->init(*this, xc, opt, stats);
   }
 
-  // ---- one instant on the time grid: outputs, log, discrete updates.
-  bool process_tick(std::int64_t tick, bool log_now) {
+  // Which schedules hit at `tick`. `due[i]` stays valid while ticks only advance:
+  // a known hit less than a period ahead is the first at or after `tick`;
+  // anything else (unknown, passed, or more than a period ahead after a jump
+  // back, before an offset's first hit) is recomputed.
+  void mark_hits(std::int64_t tick) {
+    const auto& sched = timebase->schedules();
+    for (std::size_t i = 0; i < sched.size(); ++i) {
+      if (due[i] < tick || due[i] - tick >= sched[i].period)
+        due[i] = tick > 0 ? sched[i].next_after(tick - 1) : sched[i].offset;
+      hit[i] = due[i] == tick;
+    }
+  }
+
+  // The first hit after `tick` (the instant mark_hits saw last) of the schedules
+  // [0, count): of the discrete blocks (log_schedule) or with the log's (all).
+  std::int64_t next_hit_after(std::int64_t tick, std::size_t count) const {
+    const auto& sched = timebase->schedules();
+    std::int64_t next = std::numeric_limits<std::int64_t>::max();
+    for (std::size_t i = 0; i < count; ++i)
+      next = std::min(next, due[i] > tick ? due[i] : due[i] + sched[i].period);
+    return next;
+  }
+
+  // ---- one instant on the time grid: outputs, log (if `logging` and the log's
+  // schedule hits), discrete updates.
+  bool process_tick(std::int64_t tick, bool logging) {
     const double t = timebase->seconds(tick);
     t_major = t;
-    const auto& sched = timebase->schedules();
+    mark_hits(tick);
+    const bool log_now = logging && hit[log_schedule];
     for (int s : d.order) {
       auto& r = run[s];
-      if (r.schedule >= 0 && !sched[r.schedule].hits(tick)) continue;
+      if (r.schedule >= 0 && !hit[r.schedule]) continue;
       if (frozen[s]) continue;
       call_output(s, t, xc.data());
       check_outputs(s, t);
@@ -365,7 +397,7 @@ struct Simulator::Impl final : OdeSystem {
     bool ode_input_changed = false;
     for (std::size_t s = 0; s < run.size(); ++s) {
       auto& r = run[s];
-      if (r.schedule < 0 || !sched[r.schedule].hits(tick)) continue;
+      if (r.schedule < 0 || !hit[r.schedule]) continue;
       {  // every discrete block gets its update, with or without state
         r.xd_next = r.xd;
         try {
@@ -420,11 +452,9 @@ struct Simulator::Impl final : OdeSystem {
 
   // The first hit of any discrete block after `tick` (the log's schedule is not
   // stepped through).
+  // Valid after process_tick(tick).
   std::int64_t next_block_hit(std::int64_t tick) const {
-    std::int64_t next = std::numeric_limits<std::int64_t>::max();
-    const auto& sched = timebase->schedules();
-    for (int i = 0; i < log_schedule; ++i) next = std::min(next, sched[i].next_after(tick));
-    return next;
+    return next_hit_after(tick, static_cast<std::size_t>(log_schedule));
   }
 
   void advance_ticks(std::int64_t ticks) {
@@ -620,14 +650,13 @@ RunStats Simulator::run() {
     std::int64_t tick = 0;
     double t = 0.0;
     bool reinit = false;
-    I.process_tick(0, sched[I.log_schedule].hits(0));
+    I.process_tick(0, true);
     for (;;) {
       if (I.stop_flag_set(stop_)) {
         I.stats.interrupted = true;
         break;
       }
-      std::int64_t next = std::numeric_limits<std::int64_t>::max();
-      for (const auto& s : sched) next = std::min(next, s.next_after(tick));
+      const std::int64_t next = I.next_hit_after(tick, sched.size());
       const bool last = next > end_tick;
       const double t_next = last ? duration : I.timebase->seconds(next);
       // Integrate to the next instant, stopping at events of continuous blocks.
@@ -661,10 +690,10 @@ RunStats Simulator::run() {
           if (late > 0.5 * I.min_period) ++I.stats.overruns;
         }
       }
-      I.trigger.consume();
+      if (wall) I.trigger.consume();  // only a paced run waits on the trigger
       tick = next;
       t = t_next;
-      if (I.process_tick(tick, sched[I.log_schedule].hits(tick))) reinit = true;
+      if (I.process_tick(tick, true)) reinit = true;
       I.stats.t_end = t;
     }
     I.stats.t_end = t;

@@ -50,9 +50,14 @@ void Sum::configure(const std::vector<int>& in, const std::vector<int>& out) {
                     fmt::format("the inputs have size {}", in[0]));
 }
 
+// One pass over the elements for the common two-input sum (a - b, a + b).
 void Sum::output(const Context& c, std::span<Vector> y) {
-  y[0].setZero();
-  for (std::size_t i = 0; i < signs_.size(); ++i) y[0] += signs_[i] * c.u(i);
+  if (signs_.size() == 2) {
+    y[0].noalias() = signs_[0] * c.u(0) + signs_[1] * c.u(1);
+    return;
+  }
+  y[0] = signs_[0] * c.u(0);
+  for (std::size_t i = 1; i < signs_.size(); ++i) y[0] += signs_[i] * c.u(i);
 }
 
 // d out / d in_i = s_i I.
