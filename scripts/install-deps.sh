@@ -14,6 +14,7 @@ packages=(
   tshark  # the ROS 2 wire tests decode the RTPS traffic with Wireshark's dissector
   python3-dev pybind11-dev python3-pybind11 python3-numpy  # the Python package (python/)
   python3-pandas python3-pytest python3-matplotlib         # its DataFrames, tests, example
+  slurm-wlm munge iproute2  # studies on SLURM: the one-node test cluster (scripts/slurm-local.sh)
 )
 missing=()
 for p in "${packages[@]}"; do
