@@ -1,6 +1,8 @@
 # Analysis of logs: metrics, figures (gnuplot) and studies (many runs -> report).
-# Depends on the engine only; knows no block type.
-add_library(aidrive_analysis metrics.cpp plot.cpp run_record.cpp stability.cpp study.cpp)
+# Depends on the engine only; knows no block type. slurm.* runs the SLURM commands
+# (sbatch, scontrol, scancel) for a study on a cluster; nothing else knows SLURM.
+add_library(aidrive_analysis metrics.cpp plot.cpp run_record.cpp slurm.cpp stability.cpp study.cpp
+            study_slurm.cpp)
 target_compile_options(aidrive_analysis PRIVATE ${AIDRIVE_WARNINGS})
 aidrive_precompile(aidrive_analysis)
 target_link_libraries(aidrive_analysis PUBLIC aidrive_engine aidrive_version PRIVATE yaml-cpp Threads::Threads)

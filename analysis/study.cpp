@@ -18,6 +18,7 @@
 #include "analysis/plot.hpp"
 #include "analysis/stability.hpp"
 #include "analysis/run_record.hpp"
+#include "analysis/study_parts.hpp"
 #include "engine/errors.hpp"
 #include "engine/suggest.hpp"
 
@@ -385,10 +386,16 @@ std::vector<std::string> override_texts(const RunSpec& r, const StudyOptions& op
   return out;
 }
 
+std::vector<Override> all_overrides(const RunSpec& r, const StudyOptions& opt) {
+  auto o = r.overrides;
+  o.insert(o.end(), opt.overrides.begin(), opt.overrides.end());
+  return o;
+}
+
 // LOGS/study.yaml: what ran, with which aidrive, where and when, and how each run ended.
 void write_manifest(const Study& s, const StudyOptions& opt, const std::vector<RunSpec const*>& todo,
                     const std::vector<RunOutcome>& out, const std::string& started,
-                    double wall_seconds) {
+                    double wall_seconds, const std::vector<std::string>& slurm_jobs) {
   YAML::Emitter e;
   e << YAML::Block << YAML::BeginMap;
   e << YAML::Key << "study" << YAML::Value << s.name;
@@ -400,7 +407,12 @@ void write_manifest(const Study& s, const StudyOptions& opt, const std::vector<R
   e << YAML::Key << "host" << YAML::Value << host_name();
   e << YAML::Key << "started" << YAML::Value << started;
   e << YAML::Key << "wall_seconds" << YAML::Value << fmt::format("{}", wall_seconds);
+  e << YAML::Key << "executor" << YAML::Value
+    << (opt.executor == Executor::slurm ? "slurm" : "threads");
   e << YAML::Key << "jobs" << YAML::Value << opt.jobs;
+  if (opt.executor == Executor::slurm) {
+    e << YAML::Key << "slurm_jobs" << YAML::Value << YAML::Flow << slurm_jobs;
+  }
   e << YAML::Key << "only" << YAML::Value << opt.only;
   e << YAML::Key << "overrides" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (const auto& o : opt.overrides) e << YAML::DoubleQuoted << (o.key + "=" + o.value);
@@ -420,154 +432,433 @@ void write_manifest(const Study& s, const StudyOptions& opt, const std::vector<R
   if (!f) throw RuntimeError(fmt::format("cannot write '{}/study.yaml'", s.logs_dir));
 }
 
-}  // namespace
-
-std::vector<RunOutcome> run_study(const Study& s, const Registry& registry,
-                                  const StudyOptions& opt) {
-  const std::string started = utc_now();
-  const auto t_start = std::chrono::steady_clock::now();
+// The runs the options select, in the study's order.
+std::vector<const RunSpec*> select_runs(const Study& s, const StudyOptions& opt) {
   std::vector<const RunSpec*> todo;
   for (const auto& r : s.runs)
     if (opt.only.empty() || r.name.find(opt.only) != std::string::npos) todo.push_back(&r);
   if (todo.empty())
     throw InputError(fmt::format("no run of study '{}' matches '{}'", s.name, opt.only));
-  // Load every diagram first, so a bad run fails before anything is simulated.
+  return todo;
+}
+
+// Every diagram with its overrides, so that a bad run fails before anything is simulated.
+std::vector<LoadedDiagram> load_runs(const std::vector<const RunSpec*>& runs,
+                                     const Registry& registry, const StudyOptions& opt) {
   std::vector<LoadedDiagram> loaded;
-  for (const auto* r : todo) {
-    auto o = r->overrides;
-    o.insert(o.end(), opt.overrides.begin(), opt.overrides.end());
+  for (const auto* r : runs) {
     try {
-      loaded.push_back(load_diagram_file(r->diagram, registry, o));
+      loaded.push_back(load_diagram_file(r->diagram, registry, all_overrides(*r, opt)));
     } catch (const InputError& e) {
       throw InputError(fmt::format("run '{}': {}", r->name, e.what()), r->where);
     }
   }
-  if (opt.figures) fs::create_directories(s.figures_dir);
-  std::vector<RunOutcome> out(todo.size());
-  std::atomic<std::size_t> next{0}, done{0};
+  return loaded;
+}
+
+// Rows go to the run's log file and to memory (for the metrics).
+struct Tee : LogSink {
+  LogSink *a, *b;
+  Tee(LogSink& x, LogSink& y) : a(&x), b(&y) {}
+  void describe(const std::vector<LogColumn>& c) override { a->describe(c), b->describe(c); }
+  void header(const std::vector<std::string>& c) override { a->header(c), b->header(c); }
+  void row(double t, const std::vector<double>& v) override { a->row(t, v), b->row(t, v); }
+  void flush() override { a->flush(), b->flush(); }
+};
+
+void compute_metrics(const Study& s, const RunSpec& r, const MemoryLog& mem,
+                     const Registry& registry, const StudyOptions& opt, RunOutcome& o) {
+  for (const auto& m : s.metrics) {
+    if (m.kind != "growth_rate") {
+      o.values[m.name] = compute_metric(m, mem, o.ok);
+      continue;
+    }
+    // The largest growth rate at the operating point (docs/stability.md);
+    // none when the run to it fails.
+    StabilityOptions so;
+    so.at = m.at;
+    try {
+      o.values[m.name] = analyse_stability(r.diagram, registry, all_overrides(r, opt), so).growth_rate;
+    } catch (const RuntimeError&) {
+      o.values[m.name] = std::nullopt;
+    }
+  }
+}
+
+// One run: its log and record in <logs>/<run>/, its metrics and its figure. Empty
+// when it was interrupted (no outcome: it runs again on retry). `no_plotter` gets
+// why the figure was skipped, when gnuplot is missing.
+std::optional<RunOutcome> run_one(const Study& s, const RunSpec& r, const LoadedDiagram& loaded,
+                                  const Registry& registry, const StudyOptions& opt,
+                                  std::string& no_plotter) {
+  RunOutcome o;
+  o.name = r.name;
+  o.group = r.group;
+  const std::string dir = s.logs_dir + "/" + r.name;
+  fs::create_directories(dir);
+  MemoryLog mem;
+  CsvLog csv(dir + "/log.csv");
+  Tee tee(mem, csv);
+  RunRecord record;
+  record.source = r.diagram;
+  record.overrides = override_texts(r, opt);
+  record.study = s.path;
+  record.run = r.name;
+  record.started = utc_now();
+  write_run_record(dir + "/run.yaml", loaded, record);
+  Simulator sim(*loaded.diagram, loaded.time);
+  sim.set_log(&tee, loaded.log);
+  sim.set_stop_flag(opt.stop);
+  auto t0 = std::chrono::steady_clock::now();
+  record.exit_status = 0;
+  try {
+    RunStats st = sim.run();
+    if (st.interrupted) return std::nullopt;
+    o.ok = st.completed;
+    o.t_end = st.t_end;
+  } catch (const RuntimeError& e) {
+    o.ok = false;
+    o.unstable = dynamic_cast<const DivergenceError*>(&e) != nullptr;
+    o.error = e.what();
+    o.t_end = mem.t().empty() ? 0 : mem.t().back();
+    record.exit_status = 1;
+    record.message = e.what();
+  }
+  o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  record.stats = &sim.stats();
+  record.wall_seconds = o.wall_seconds;
+  write_run_record(dir + "/run.yaml", loaded, record);
+  compute_metrics(s, r, mem, registry, opt, o);
+  if (opt.figures && r.figure && !loaded.plot.empty() && !mem.t().empty()) {
+    o.figure = s.figures_dir + "/" + r.name + ".png";
+    try {
+      plot_log(dir + "/log.csv", loaded.plot, o.figure, r.name);
+    } catch (const PlotterMissing& e) {
+      o.figure.clear();
+      no_plotter = e.what();
+    }
+  }
+  return o;
+}
+
+// Runs `runs` on opt.jobs threads; each finished run writes its outcome file.
+// Returns why figures were skipped ("" when they were not).
+std::string run_threads(const Study& s, const std::vector<const RunSpec*>& runs,
+                        const std::vector<LoadedDiagram>& loaded, const Registry& registry,
+                        const StudyOptions& opt) {
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
   std::mutex mutex;
   std::exception_ptr fatal;
-  std::string no_plotter;  // why figures were skipped (gnuplot missing), if they were
+  std::string no_plotter;
+  auto stopped = [&] { return opt.stop && opt.stop->load(); };
   auto worker = [&] {
-    for (std::size_t i; (i = next++) < todo.size();) {
-      const RunSpec& r = *todo[i];
-      RunOutcome& o = out[i];
-      o.name = r.name;
-      o.group = r.group;
+    for (std::size_t i; !stopped() && (i = next++) < runs.size();) {
       try {
-        const std::string dir = s.logs_dir + "/" + r.name;
-        fs::create_directories(dir);
-        MemoryLog mem;
-        CsvLog csv(dir + "/log.csv");
-        struct Tee : LogSink {
-          LogSink *a, *b;
-          void describe(const std::vector<LogColumn>& c) override { a->describe(c), b->describe(c); }
-          void header(const std::vector<std::string>& c) override { a->header(c), b->header(c); }
-          void row(double t, const std::vector<double>& v) override { a->row(t, v), b->row(t, v); }
-          void flush() override { a->flush(), b->flush(); }
-        } tee;
-        tee.a = &mem;
-        tee.b = &csv;
-        RunRecord record;
-        record.source = r.diagram;
-        record.overrides = override_texts(r, opt);
-        record.study = s.path;
-        record.run = r.name;
-        record.started = utc_now();
-        write_run_record(dir + "/run.yaml", loaded[i], record);
-        Simulator sim(*loaded[i].diagram, loaded[i].time);
-        sim.set_log(&tee, loaded[i].log);
-        auto t0 = std::chrono::steady_clock::now();
-        record.exit_status = 0;
-        try {
-          RunStats st = sim.run();
-          o.ok = st.completed;
-          o.t_end = st.t_end;
-        } catch (const RuntimeError& e) {
-          o.ok = false;
-          o.unstable = dynamic_cast<const DivergenceError*>(&e) != nullptr;
-          o.error = e.what();
-          o.t_end = mem.t().empty() ? 0 : mem.t().back();
-          record.exit_status = 1;
-          record.message = e.what();
-        }
-        o.wall_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        record.stats = &sim.stats();
-        record.wall_seconds = o.wall_seconds;
-        write_run_record(dir + "/run.yaml", loaded[i], record);
-        for (const auto& m : s.metrics) {
-          if (m.kind != "growth_rate") {
-            o.values[m.name] = compute_metric(m, mem, o.ok);
-            continue;
-          }
-          // The largest growth rate at the operating point (docs/stability.md);
-          // none when the run to it fails.
-          StabilityOptions so;
-          so.at = m.at;
-          auto ov = r.overrides;
-          ov.insert(ov.end(), opt.overrides.begin(), opt.overrides.end());
-          try {
-            o.values[m.name] = analyse_stability(r.diagram, registry, ov, so).growth_rate;
-          } catch (const RuntimeError&) {
-            o.values[m.name] = std::nullopt;
-          }
-        }
-        if (opt.figures && r.figure && !loaded[i].plot.empty() && !mem.t().empty()) {
-          o.figure = s.figures_dir + "/" + r.name + ".png";
-          try {
-            plot_log(dir + "/log.csv", loaded[i].plot, o.figure, r.name);
-          } catch (const PlotterMissing& e) {
-            o.figure.clear();
-            std::lock_guard lock(mutex);
-            if (no_plotter.empty()) no_plotter = e.what();
-          }
-        }
+        std::string why;
+        const auto o = run_one(s, *runs[i], loaded[i], registry, opt, why);
+        if (!o) continue;
+        study_parts::write_outcome(study_parts::outcome_path(s, o->name), *o,
+                                   study_parts::fingerprint(s, *runs[i], opt));
         std::lock_guard lock(mutex);
+        if (no_plotter.empty()) no_plotter = why;
         ++done;
         if (opt.progress)
-          opt.progress(fmt::format("[{}/{}] {} {} ({:.1f} s simulated in {:.1f} s)", done.load(),
-                                   todo.size(), r.name, status(o), o.t_end, o.wall_seconds));
+          opt.progress(fmt::format("[{}/{}] {} {} ({:.1f} s simulated in {:.1f} s)", done,
+                                   runs.size(), o->name, status(*o), o->t_end, o->wall_seconds));
       } catch (...) {
         std::lock_guard lock(mutex);
         if (!fatal) fatal = std::current_exception();
-        next = todo.size();
+        next = runs.size();
       }
     }
   };
   std::vector<std::thread> pool;
-  const int jobs = std::max(1, std::min<int>(opt.jobs, static_cast<int>(todo.size())));
+  const int jobs = std::max(1, std::min<int>(opt.jobs, static_cast<int>(runs.size())));
   for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (auto& th : pool) th.join();
   if (fatal) std::rethrow_exception(fatal);
-  std::map<std::string, std::string> group_figures;
   if (!no_plotter.empty() && opt.progress)
     opt.progress("warning: figures skipped: " + no_plotter);
-  if (opt.figures && !s.compare.empty() && no_plotter.empty()) {
-    std::vector<std::string> groups;
-    for (const auto& o : out)
-      if (std::find(groups.begin(), groups.end(), o.group) == groups.end())
-        groups.push_back(o.group);
-    for (const auto& g : groups) {
-      std::vector<std::pair<std::string, std::string>> runs;
-      for (std::size_t i = 0; i < out.size(); ++i)
-        if (out[i].group == g && out[i].t_end > 0)
-          runs.emplace_back(out[i].name, s.logs_dir + "/" + out[i].name + "/log.csv");
-      if (runs.empty()) continue;
-      const std::string png = group_figure(s, g);
-      try {
-        plot_compare(runs, s.compare, png, g.empty() ? s.title : g);
-      } catch (const PlotterMissing& e) {
-        if (opt.progress) opt.progress(std::string("warning: figures skipped: ") + e.what());
-        break;
-      }
-      group_figures[g] = png;
+  if (stopped())
+    throw StudyInterrupted(fmt::format(
+        "interrupted after {} of {} runs; their outcomes are kept, --retry-failed runs the rest",
+        done, runs.size()));
+  return no_plotter;
+}
+
+// The runs to execute now: with retry_failed those without a valid outcome;
+// otherwise all, after removing their old outcomes (a stale one must not count).
+std::vector<std::size_t> runs_to_execute(const Study& s, const std::vector<const RunSpec*>& todo,
+                                         const StudyOptions& opt) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    const std::string path = study_parts::outcome_path(s, todo[i]->name);
+    if (!opt.retry_failed) {
+      fs::remove(path);
+      out.push_back(i);
+    } else if (!study_parts::read_outcome(path, study_parts::fingerprint(s, *todo[i], opt))) {
+      out.push_back(i);
     }
   }
+  return out;
+}
+
+// Every selected run's outcome, from its file, in the study's order.
+std::vector<RunOutcome> gather_outcomes(const Study& s, const std::vector<const RunSpec*>& todo,
+                                        const StudyOptions& opt) {
+  std::vector<RunOutcome> out;
+  for (const auto* r : todo) {
+    const std::string path = study_parts::outcome_path(s, r->name);
+    auto o = study_parts::read_outcome(path, study_parts::fingerprint(s, *r, opt));
+    if (!o) throw RuntimeError(fmt::format("run '{}' has no outcome in {}", r->name, path));
+    out.push_back(std::move(*o));
+  }
+  return out;
+}
+
+// One figure per group with every run of the group overlaid (`compare:` panels).
+std::map<std::string, std::string> draw_group_figures(const Study& s,
+                                                      const std::vector<RunOutcome>& out,
+                                                      const StudyOptions& opt) {
+  std::map<std::string, std::string> group_figures;
+  std::vector<std::string> groups;
+  for (const auto& o : out)
+    if (std::find(groups.begin(), groups.end(), o.group) == groups.end()) groups.push_back(o.group);
+  for (const auto& g : groups) {
+    std::vector<std::pair<std::string, std::string>> runs;
+    for (const auto& o : out)
+      if (o.group == g && o.t_end > 0)
+        runs.emplace_back(o.name, s.logs_dir + "/" + o.name + "/log.csv");
+    if (runs.empty()) continue;
+    const std::string png = group_figure(s, g);
+    try {
+      plot_compare(runs, s.compare, png, g.empty() ? s.title : g);
+    } catch (const PlotterMissing& e) {
+      if (opt.progress) opt.progress(std::string("warning: figures skipped: ") + e.what());
+      break;
+    }
+    group_figures[g] = png;
+  }
+  return group_figures;
+}
+
+}  // namespace
+
+namespace study_parts {
+
+std::string outcome_path(const Study& s, const std::string& run) {
+  return s.logs_dir + "/" + run + "/outcome.yaml";
+}
+
+// FNV-1a over the text of everything that decides a run's outcome.
+std::string fingerprint(const Study& s, const RunSpec& r, const StudyOptions& opt) {
+  std::string text = fmt::format("{}\n{}\n{}\n{}\n", r.name, r.diagram, r.group,
+                                 opt.figures && r.figure);
+  for (const auto& o : override_texts(r, opt)) text += o + "\n";
+  for (const auto& m : s.metrics)
+    text += fmt::format("{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}\n", m.name, m.kind, m.signal,
+                        fmt::join(m.alternatives, ","), m.target, m.from, m.band, m.window_from,
+                        m.window_to, m.bound, m.at);
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return fmt::format("{:016x}", h);
+}
+
+void write_outcome(const std::string& path, const RunOutcome& o, const std::string& fingerprint) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "run" << YAML::Value << o.name;
+  e << YAML::Key << "group" << YAML::Value << o.group;
+  e << YAML::Key << "spec" << YAML::Value << fingerprint;
+  e << YAML::Key << "ok" << YAML::Value << o.ok;
+  e << YAML::Key << "unstable" << YAML::Value << o.unstable;
+  e << YAML::Key << "error" << YAML::Value << o.error;
+  // Shortest round-trip forms: read back, every number is the same double.
+  e << YAML::Key << "t_end" << YAML::Value << fmt::format("{}", o.t_end);
+  e << YAML::Key << "wall_seconds" << YAML::Value << fmt::format("{}", o.wall_seconds);
+  e << YAML::Key << "figure" << YAML::Value << o.figure;
+  e << YAML::Key << "values" << YAML::Value << YAML::BeginMap;
+  for (const auto& [name, v] : o.values) {
+    e << YAML::Key << name << YAML::Value;
+    if (v)
+      e << fmt::format("{}", *v);
+    else
+      e << YAML::Null;
+  }
+  e << YAML::EndMap << YAML::EndMap;
+  // Written whole, then renamed: a reader sees the old file or the new one, never half.
+  const std::string tmp = path + ".part";
+  {
+    std::ofstream f(tmp);
+    f << "# aidrive study: how this run ended (the report is built from these files)\n"
+      << e.c_str() << "\n";
+    if (!f) throw RuntimeError(fmt::format("cannot write '{}'", tmp));
+  }
+  fs::rename(tmp, path);
+}
+
+std::optional<RunOutcome> read_outcome(const std::string& path, const std::string& fingerprint) {
+  if (!fs::exists(path)) return std::nullopt;
+  try {
+    const YAML::Node n = YAML::LoadFile(path);
+    if (n["spec"].as<std::string>() != fingerprint) return std::nullopt;
+    RunOutcome o;
+    o.name = n["run"].as<std::string>();
+    o.group = n["group"].as<std::string>();
+    o.ok = n["ok"].as<bool>();
+    o.unstable = n["unstable"].as<bool>();
+    o.error = n["error"].as<std::string>();
+    o.t_end = std::strtod(n["t_end"].Scalar().c_str(), nullptr);
+    o.wall_seconds = std::strtod(n["wall_seconds"].Scalar().c_str(), nullptr);
+    o.figure = n["figure"].as<std::string>();
+    for (const auto& kv : n["values"])
+      o.values[kv.first.as<std::string>()] =
+          kv.second.IsNull() ? std::nullopt
+                             : std::optional<double>(std::strtod(kv.second.Scalar().c_str(), nullptr));
+    return o;
+  } catch (const YAML::Exception&) {
+    return std::nullopt;  // unreadable: as if missing, the run runs again
+  }
+}
+
+}  // namespace study_parts
+
+namespace {
+
+// A number as load_study reads it back to the same double.
+std::string number_text(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  return fmt::format("{}", v);
+}
+
+void emit_metric(YAML::Emitter& e, const MetricSpec& m) {
+  e << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << m.name;
+  e << YAML::Key << "kind" << YAML::Value << m.kind;
+  if (!m.signal.empty()) {
+    e << YAML::Key << "signal" << YAML::Value;
+    if (m.alternatives.empty()) {
+      e << m.signal;
+    } else {
+      e << YAML::BeginSeq << m.signal;
+      for (const auto& a : m.alternatives) e << a;
+      e << YAML::EndSeq;
+    }
+  }
+  e << YAML::Key << "target" << YAML::Value << m.target;
+  e << YAML::Key << "from" << YAML::Value << number_text(m.from);
+  e << YAML::Key << "band" << YAML::Value << number_text(m.band);
+  e << YAML::Key << "bound" << YAML::Value << number_text(m.bound);
+  if (m.window_from >= 0 || m.window_to >= 0)
+    e << YAML::Key << "window" << YAML::Value << YAML::BeginSeq << number_text(m.window_from)
+      << number_text(m.window_to) << YAML::EndSeq;
+  if (!std::isnan(m.at)) e << YAML::Key << "at" << YAML::Value << number_text(m.at);
+  e << YAML::EndMap;
+}
+
+void emit_panel(YAML::Emitter& e, const ComparePanel& p) {
+  e << YAML::Flow << YAML::BeginMap;
+  if (!p.title.empty()) e << YAML::Key << "title" << YAML::Value << p.title;
+  e << YAML::Key << "signals" << YAML::Value << p.signals;
+  if (!std::isnan(p.ymin) && !std::isnan(p.ymax))
+    e << YAML::Key << "range" << YAML::Value << YAML::BeginSeq << number_text(p.ymin)
+      << number_text(p.ymax) << YAML::EndSeq;
+  e << YAML::EndMap;
+}
+
+}  // namespace
+
+namespace study_parts {
+
+void write_study_file(const Study& s, const std::vector<const RunSpec*>& runs,
+                      const StudyOptions& opt, const std::string& path) {
+  YAML::Emitter e;
+  e << YAML::Block << YAML::BeginMap;
+  e << YAML::Key << "study" << YAML::Value << s.name;
+  e << YAML::Key << "title" << YAML::Value << s.title;
+  e << YAML::Key << "figures" << YAML::Value << s.figures_dir;
+  e << YAML::Key << "report" << YAML::Value << s.report;
+  e << YAML::Key << "csv" << YAML::Value << s.csv;
+  e << YAML::Key << "logs" << YAML::Value << s.logs_dir;
+  if (!s.intro.empty()) e << YAML::Key << "intro" << YAML::Value << s.intro;
+  e << YAML::Key << "runs" << YAML::Value << YAML::BeginSeq;
+  for (const auto* r : runs) {
+    e << YAML::Flow << YAML::BeginMap;
+    e << YAML::Key << "name" << YAML::Value << r->name;
+    e << YAML::Key << "diagram" << YAML::Value << r->diagram;
+    if (!r->group.empty()) e << YAML::Key << "group" << YAML::Value << r->group;
+    e << YAML::Key << "figure" << YAML::Value << r->figure;
+    e << YAML::Key << "set" << YAML::Value << YAML::BeginSeq;
+    for (const auto& o : override_texts(*r, opt)) e << YAML::DoubleQuoted << o;
+    e << YAML::EndSeq << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  if (!s.metrics.empty()) {
+    e << YAML::Key << "metrics" << YAML::Value << YAML::BeginSeq;
+    for (const auto& m : s.metrics) emit_metric(e, m);
+    e << YAML::EndSeq;
+  }
+  if (!s.compare.empty()) {
+    e << YAML::Key << "compare" << YAML::Value << YAML::BeginSeq;
+    for (const auto& p : s.compare) emit_panel(e, p);
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+  std::ofstream f(path);
+  f << "# written by aidrive study for its SLURM tasks: the runs of " << s.path
+    << ", every override in each run's set list\n"
+    << e.c_str() << "\n";
+  if (!f) throw RuntimeError(fmt::format("cannot write '{}'", path));
+}
+
+}  // namespace study_parts
+
+std::vector<RunOutcome> run_study(const Study& s, const Registry& registry,
+                                  const StudyOptions& opt) {
+  const std::string started = utc_now();
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::vector<const RunSpec*> todo = select_runs(s, opt);
+  std::vector<LoadedDiagram> loaded = load_runs(todo, registry, opt);
+  const std::vector<std::size_t> now = runs_to_execute(s, todo, opt);
+  std::vector<const RunSpec*> runs;
+  std::vector<LoadedDiagram> runs_loaded;
+  for (std::size_t i : now) runs.push_back(todo[i]), runs_loaded.push_back(std::move(loaded[i]));
+  if (opt.figures) fs::create_directories(s.figures_dir);
+  std::vector<std::string> slurm_jobs;
+  std::string no_plotter;
+  if (!runs.empty() && opt.executor == Executor::slurm)
+    slurm_jobs.push_back(study_parts::run_on_slurm(s, runs, opt));
+  else if (!runs.empty())
+    no_plotter = run_threads(s, runs, runs_loaded, registry, opt);
+  if (opt.retry_failed && opt.progress)
+    opt.progress(fmt::format("{} of {} runs ran now, {} kept their outcomes", runs.size(),
+                             todo.size(), todo.size() - runs.size()));
+  const std::vector<RunOutcome> out = gather_outcomes(s, todo, opt);
+  std::map<std::string, std::string> group_figures;
+  if (opt.figures && !s.compare.empty() && no_plotter.empty())
+    group_figures = draw_group_figures(s, out, opt);
   write_report(s, out, group_figures);
   write_manifest(s, opt, todo, out, started,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(),
+                 slurm_jobs);
   return out;
+}
+
+void run_study_shard(const Study& s, const Registry& registry, const StudyOptions& opt, int shard,
+                     int runs_per_task) {
+  const std::size_t k = static_cast<std::size_t>(std::max(1, runs_per_task));
+  const std::size_t first = static_cast<std::size_t>(std::max(0, shard)) * k;
+  if (first >= s.runs.size())
+    throw InputError(fmt::format("--task-shard {}: the study has {} runs ({} per task)", shard,
+                                 s.runs.size(), k));
+  std::vector<const RunSpec*> runs;
+  for (std::size_t i = first; i < std::min(s.runs.size(), first + k); ++i)
+    runs.push_back(&s.runs[i]);
+  std::vector<LoadedDiagram> loaded = load_runs(runs, registry, opt);
+  if (opt.figures) fs::create_directories(s.figures_dir);
+  run_threads(s, runs, loaded, registry, opt);
 }
 
 }  // namespace aidrive

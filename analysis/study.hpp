@@ -3,6 +3,7 @@
 // run reduced ones through run_study().
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <map>
@@ -12,6 +13,7 @@
 
 #include "analysis/plot.hpp"
 #include "engine/csv_log.hpp"
+#include "engine/errors.hpp"
 #include "engine/loader.hpp"
 #include "engine/registry.hpp"
 
@@ -63,21 +65,76 @@ struct RunOutcome {
   std::string figure;                                   ///< PNG path, if drawn
 };
 
+/// Where a study's runs execute: threads of this process, or the tasks of one
+/// SLURM job array (docs/cluster.md). Either way each run leaves its outcome in
+/// <logs>/<run>/outcome.yaml and the report is built from those files.
+enum class Executor { threads, slurm };
+
+struct SlurmOptions {
+  std::string partition;            ///< sbatch --partition (empty: the cluster's default)
+  int max_parallel = 0;             ///< tasks running at once (the array's %N; 0: no limit)
+  int runs_per_task = 1;            ///< consecutive runs per array task
+  std::vector<std::string> sbatch;  ///< further sbatch arguments, passed on as given
+  /// The aidrive the tasks run: an absolute path, or a name looked up in the nodes' PATH.
+  std::string aidrive;
+  std::vector<std::string> task_args;  ///< arguments every task also gets (--plugin P ...)
+  double poll_seconds = 1;             ///< between two looks at the queue
+};
+
 struct StudyOptions {
   int jobs = 1;
   bool figures = true;
   std::string only;                 ///< run names containing this string (empty = all)
   std::vector<Override> overrides;  ///< applied to every run, after its own
   std::function<void(const std::string&)> progress;  ///< one line per finished run
+  Executor executor = Executor::threads;
+  SlurmOptions slurm;  ///< with Executor::slurm
+  /// Run only the selected runs that have no outcome for their current specification
+  /// (diagram, overrides, metrics); the others keep theirs. Without it every selected
+  /// run's outcome is removed first.
+  bool retry_failed = false;
+  /// Set (by Ctrl-C): no run starts any more, running ones stop (their array is
+  /// cancelled), finished ones keep their outcomes, and run_study throws StudyInterrupted.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+/// run_study was stopped through StudyOptions::stop; retry_failed resumes it.
+class StudyInterrupted : public RuntimeError {
+ public:
+  using RuntimeError::RuntimeError;
+};
+
+/// One SLURM array task that left runs without an outcome.
+struct FailedTask {
+  int task = 0;                   ///< array task index
+  std::string job_id, job_state;  ///< e.g. "12", "FAILED" (or "unknown": the job was forgotten)
+  int exit_code = 0;              ///< its exit code (128+N: signal N; -1 unknown)
+  std::vector<std::string> runs;  ///< its runs that have no outcome
+  std::string log;                ///< its output (stdout and stderr)
+};
+
+/// Runs ended without an outcome (their tasks failed or were cancelled); the
+/// others keep theirs, and retry_failed runs only these again.
+class StudyTasksFailed : public RuntimeError {
+ public:
+  StudyTasksFailed(const std::string& what, std::vector<FailedTask> tasks)
+      : RuntimeError(what), failed(std::move(tasks)) {}
+  std::vector<FailedTask> failed;
 };
 
 /// Reads a study file; paths inside are relative to the current directory.
 Study load_study(const std::string& path);
-/// Runs it; writes logs, figures (if options.figures: each run's own unless its
-/// `figure` is false, and one per group when the study has `compare` panels),
-/// the Markdown report and the CSV.
+/// Runs it (on options.executor); writes logs, figures (if options.figures: each run's
+/// own unless its `figure` is false, and one per group when the study has `compare`
+/// panels), the Markdown report and the CSV. Throws InputError before anything runs
+/// when a run's diagram or overrides are bad, StudyTasksFailed when SLURM tasks left
+/// runs without outcome, StudyInterrupted when options.stop was set.
 std::vector<RunOutcome> run_study(const Study& study, const Registry& registry,
                                   const StudyOptions& options);
+/// The work of one SLURM array task: the runs shard*runs_per_task ... of the study
+/// (each written to its outcome file; no report). `aidrive study FILE --task-shard I`.
+void run_study_shard(const Study& study, const Registry& registry, const StudyOptions& options,
+                     int shard, int runs_per_task);
 /// "ok", "UNSTABLE" (diverged) or "STOPPED" (another runtime error).
 std::string status(const RunOutcome& outcome);
 /// The value of one metric on one log (empty when undefined, e.g. never settles).

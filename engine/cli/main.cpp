@@ -370,10 +370,38 @@ int cmd_plot(const std::vector<std::string>& logs, const std::string& signals,
   return 0;
 }
 
+// The options of `aidrive study`.
+struct StudyCli {
+  int jobs = 0;
+  std::string only;
+  bool no_figures = false, retry_failed = false;
+  std::string on = "local";
+  SlurmOptions slurm;
+  int task_shard = -1;  ///< the internal mode of a SLURM array task (hidden options)
+  std::string task_of;  ///< ... and the study file it comes from, for the run records
+};
+
+// Where the runs execute, from --on and the SLURM options (which need --on slurm).
+void apply_executor(const StudyCli& cli, const std::vector<std::string>& plugins,
+                    StudyOptions& opt) {
+  const bool slurm_options = !cli.slurm.partition.empty() || cli.slurm.max_parallel != 0 ||
+                             cli.slurm.runs_per_task != 1 || !cli.slurm.sbatch.empty() ||
+                             !cli.slurm.aidrive.empty();
+  if (cli.on != "slurm" && slurm_options)
+    throw InputError("--partition, --max-parallel, --runs-per-task, --sbatch and --slurm-aidrive "
+                     "need --on slurm");
+  if (cli.slurm.runs_per_task < 1 || cli.slurm.max_parallel < 0)
+    throw InputError("--runs-per-task must be at least 1 and --max-parallel not negative");
+  if (cli.on != "slurm") return;
+  opt.executor = Executor::slurm;
+  opt.slurm = cli.slurm;
+  for (const auto& p : plugins) opt.slurm.task_args.insert(opt.slurm.task_args.end(), {"--plugin", p});
+}
+
 int cmd_study(const std::string& file, const std::vector<std::string>& sets,
-              const std::vector<std::string>& plugins, int jobs, const std::string& only,
-              bool no_figures) {
+              const std::vector<std::string>& plugins, const StudyCli& cli) {
   Study study = load_study(file);
+  if (!cli.task_of.empty()) study.path = cli.task_of;  // a SLURM task: records name the user's file
   // --plugin, then the plugins: list of every diagram the study runs (each read once).
   Registry registry = make_registry(plugins, "");
   std::set<std::string> diagrams;
@@ -381,10 +409,17 @@ int cmd_study(const std::string& file, const std::vector<std::string>& sets,
     if (diagrams.insert(r.diagram).second)
       for (const auto& ref : diagram_plugins(r.diagram)) load_plugin(ref, registry);
   StudyOptions opt;
-  opt.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  opt.figures = !no_figures;
-  opt.only = only;
+  opt.jobs = cli.jobs > 0 ? cli.jobs
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.figures = !cli.no_figures;
+  opt.only = cli.only;
   opt.overrides = parse_overrides(sets);
+  opt.retry_failed = cli.retry_failed;
+  apply_executor(cli, plugins, opt);
+  // Ctrl-C (or scancel's SIGTERM): finished runs keep their outcomes; exit 130.
+  opt.stop = &g_stop;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   auto t0 = std::chrono::steady_clock::now();
   // On a terminal each "[done/total] ..." line also tells the rate and the ETA.
   const bool terminal = isatty(STDOUT_FILENO);
@@ -398,7 +433,20 @@ int cmd_study(const std::string& file, const std::vector<std::string>& sets,
     }
     std::cout << line << eta << std::endl;
   };
-  auto outcomes = run_study(study, registry, opt);
+  std::vector<RunOutcome> outcomes;
+  try {
+    if (cli.task_shard >= 0) {
+      // One SLURM array task: its runs on the CPUs SLURM gave it; no report.
+      const char* cpus = std::getenv("SLURM_CPUS_PER_TASK");
+      opt.jobs = cli.jobs > 0 ? cli.jobs : std::max(1, cpus ? std::atoi(cpus) : 1);
+      run_study_shard(study, registry, opt, cli.task_shard, cli.slurm.runs_per_task);
+      return 0;
+    }
+    outcomes = run_study(study, registry, opt);
+  } catch (const StudyInterrupted& e) {
+    std::cerr << "aidrive: " << e.what() << "\n";
+    return 130;
+  }
   int stopped = 0, unstable = 0;
   for (const auto& o : outcomes) stopped += !o.ok, unstable += o.unstable;
   std::cout << fmt::format(
@@ -407,7 +455,7 @@ int cmd_study(const std::string& file, const std::vector<std::string>& sets,
       study.name, outcomes.size(), stopped, unstable,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), study.report,
       study.csv);
-  if (!no_figures) std::cout << "figures: " << study.figures_dir << "/\n";
+  if (!cli.no_figures) std::cout << "figures: " << study.figures_dir << "/\n";
   return 0;
 }
 
@@ -534,19 +582,45 @@ int main(int argc, char** argv) {
                    "draw against this element (block.port[i]) instead of t, e.g. the "
                    "robot's path: --x plant.truth[5] --signals plant.truth[6]");
 
-  int jobs = 0;
-  std::string only_run;
-  bool no_figures = false;
+  StudyCli study_cli;
   auto* study = app.add_subcommand("study",
-                                   "Run a study file (many diagram runs with overrides); "
-                                   "write figures, a Markdown report and a CSV table of "
-                                   "metrics");
+                                   "Run a study file (many diagram runs with overrides), on "
+                                   "this machine or as a SLURM job array (--on slurm, "
+                                   "docs/cluster.md); write figures, a Markdown report and a "
+                                   "CSV table of metrics. Ctrl-C keeps the finished runs' "
+                                   "outcomes (exit 130); --retry-failed runs the others");
   study->add_option("file", file, "study file (YAML)")->required();
   study->add_option("--set", sets, "override applied to every run, as for run")->take_all();
-  study->add_option("-j,--jobs", jobs, "runs in parallel (default: number of cores)");
-  study->add_option("--only", only_run, "only runs whose name contains this text");
-  study->add_flag("--no-figures", no_figures, "skip the figures");
+  study->add_option("-j,--jobs", study_cli.jobs,
+                    "runs in parallel (default: number of cores; in a SLURM task: "
+                    "SLURM_CPUS_PER_TASK, else 1)");
+  study->add_option("--only", study_cli.only, "only runs whose name contains this text");
+  study->add_flag("--no-figures", study_cli.no_figures, "skip the figures");
   study->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
+  study->add_flag("--retry-failed", study_cli.retry_failed,
+                  "run only the selected runs without an outcome (<logs>/<run>/outcome.yaml) "
+                  "for their current diagram, overrides and metrics: those of failed or "
+                  "cancelled SLURM tasks, or not reached before Ctrl-C; then write the report");
+  study->add_option("--on", study_cli.on,
+                    "where the runs execute: local (threads of this process; default) or slurm "
+                    "(one job array; sbatch, scontrol and scancel on PATH)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  study->add_option("--partition", study_cli.slurm.partition,
+                    "SLURM partition (default: the cluster's default)");
+  study->add_option("--max-parallel", study_cli.slurm.max_parallel,
+                    "SLURM: at most N tasks running at once (the array's %N; default: no limit)");
+  study->add_option("--runs-per-task", study_cli.slurm.runs_per_task,
+                    "SLURM: consecutive runs per array task (default 1)");
+  study->add_option("--sbatch", study_cli.slurm.sbatch,
+                    "SLURM: one more sbatch argument, passed on as given, e.g. "
+                    "--sbatch=--time=00:10:00 --sbatch=--mem-per-cpu=2G; repeatable")
+      ->allow_extra_args(false);
+  study->add_option("--slurm-aidrive", study_cli.slurm.aidrive,
+                    "SLURM: the aidrive the tasks run (default: this executable's absolute path; "
+                    "a bare name is looked up in the nodes' PATH)");
+  // The internal mode of one array task (analysis/study_slurm.cpp writes its command line).
+  study->add_option("--task-shard", study_cli.task_shard)->group("");
+  study->add_option("--task-of", study_cli.task_of)->group("");
 
   double at = std::numeric_limits<double>::quiet_NaN();
   bool json = false;
@@ -598,7 +672,7 @@ int main(int argc, char** argv) {
     if (*check) code = cmd_check(file, sets, plugins);
     if (*blocks) code = cmd_blocks(only, plugins);
     if (*plot) code = cmd_plot(logs, signals, labels, plot_x, out_dir, title);
-    if (*study) code = cmd_study(file, sets, plugins, jobs, only_run, no_figures);
+    if (*study) code = cmd_study(file, sets, plugins, study_cli);
     if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes, threshold);
   } catch (const InputError& e) {
     std::cerr << "aidrive: error: " << e.what() << "\n";
