@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite (builds first if needed), in three stages:
 #   1. build/       ctest of the normal build (tests that need a ROS master start
-#                   their own roscore on a free loopback port and stop it by its pid);
+#                   their own roscore on a free loopback port and stop it by its pid;
+#                   with slurm-wlm installed, the slurm: test starts its own one-node
+#                   SLURM cluster on loopback and always stops it);
 #   2. build-asan/  the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #                   (without ROS and the Python package), any report fails the test
 #                   that triggered it;
@@ -54,9 +56,11 @@ if [ "${AIDRIVE_SANITIZERS:-1}" != 0 ]; then
   # Leaks, heap errors and undefined behaviour all abort the test with a report.
   # The mutation check is left to stage 1: it reruns the same tests with faults put
   # in (each of which runs here anyway), and under ASan it took ~45 s of this stage.
+  # So is the SLURM cluster test: what it adds to the unit tests is the scheduler, not
+  # memory checks, and it would start a second cluster.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" -E '^mutation:'
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" -E '^(mutation|slurm):'
 fi
 
 if ((fuzz_seconds > 0)); then

@@ -387,7 +387,7 @@ void apply_executor(const StudyCli& cli, const std::vector<std::string>& plugins
   const bool slurm_options = !cli.slurm.partition.empty() || cli.slurm.max_parallel != 0 ||
                              cli.slurm.runs_per_task != 1 || !cli.slurm.sbatch.empty() ||
                              !cli.slurm.aidrive.empty();
-  if (cli.on != "slurm" && slurm_options)
+  if (cli.on != "slurm" && cli.task_shard < 0 && slurm_options)
     throw InputError("--partition, --max-parallel, --runs-per-task, --sbatch and --slurm-aidrive "
                      "need --on slurm");
   if (cli.slurm.runs_per_task < 1 || cli.slurm.max_parallel < 0)
