@@ -130,9 +130,18 @@ int exit_code(const std::string& text) {
   return sig != 0 ? 128 + sig : code;
 }
 
-std::string first_line(const std::string& text) {
-  std::string line = text.substr(0, text.find('\n'));
-  return line.empty() ? "no message" : line;
+// A command's message on one line: its lines joined (SLURM's commands say the
+// cause last, e.g. "failed to fetch config" after the DNS lookup that failed).
+std::string message(const CommandResult& r, const std::string& program) {
+  if (r.exit_code == 127 && r.err == "cannot start the program\n")
+    return fmt::format("{} is not on PATH (--on slurm needs SLURM's sbatch, scontrol and "
+                       "scancel)",
+                       program);
+  std::string text = r.err.empty() ? r.out : r.err, out;
+  std::stringstream ss(text);
+  for (std::string line; std::getline(ss, line);)
+    if (!line.empty()) out += (out.empty() ? "" : " / ") + line;
+  return out.empty() ? "no message" : out;
 }
 
 }  // namespace
@@ -175,8 +184,7 @@ std::string submit(const std::vector<std::string>& args) {
   // --parsable prints "JOBID" or "JOBID;CLUSTER".
   const std::string id = r.out.substr(0, r.out.find_first_of(";\n"));
   if (r.exit_code != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
-    throw RuntimeError(fmt::format("sbatch failed (exit {}): {}", r.exit_code,
-                                   first_line(r.err.empty() ? r.out : r.err)));
+    throw RuntimeError(fmt::format("sbatch failed (exit {}): {}", r.exit_code, message(r, "sbatch")));
   return id;
 }
 
@@ -185,7 +193,7 @@ std::vector<TaskStatus> array_tasks(const std::string& job_id) {
   if (r.exit_code != 0) {
     if (r.err.find("Invalid job id") != std::string::npos) return {};
     throw RuntimeError(fmt::format("scontrol show job {} failed (exit {}): {}", job_id,
-                                   r.exit_code, first_line(r.err)));
+                                   r.exit_code, message(r, "scontrol")));
   }
   return parse_job_records(r.out);
 }
@@ -194,7 +202,7 @@ void cancel(const std::string& job_id) {
   const CommandResult r = run_command({"scancel", job_id});
   if (r.exit_code != 0)
     throw RuntimeError(
-        fmt::format("scancel {} failed (exit {}): {}", job_id, r.exit_code, first_line(r.err)));
+        fmt::format("scancel {} failed (exit {}): {}", job_id, r.exit_code, message(r, "scancel")));
 }
 
 }  // namespace slurm

@@ -163,7 +163,7 @@ TEST_CASE("a command's arguments reach it as given, without a shell", "[analysis
   CHECK(run_command({"/nonexistent/sbatch"}).exit_code == 127);
 }
 
-TEST_CASE("--retry-failed runs only the runs without an outcome and builds the same table",
+TEST_CASE("with retry_failed a study runs only the runs without an outcome and builds the same table",
           "[analysis][study][slurm]") {
   const fs::path dir = fs::temp_directory_path() / "aidrive_retry_failed";
   const Study s = load_study(write_study(dir));
@@ -216,4 +216,19 @@ TEST_CASE("a study stopped by its stop flag keeps nothing half-done and resumes"
   retry.retry_failed = true;
   CHECK(run_study(s, test::all_blocks(), retry).size() == 3);
   CHECK(lines.back() == "2 of 3 runs ran now, 1 kept their outcomes");
+}
+
+TEST_CASE("a study on SLURM checks every run before submitting and names a missing sbatch",
+          "[analysis][study][slurm]") {
+  const fs::path dir = fs::temp_directory_path() / "aidrive_slurm_no_sbatch";
+  const std::string file = write_study(dir);
+  // A bad override is bad input (exit 2) before sbatch is looked for.
+  const auto bad = test::aidrive_cli("study " + file + " --on slurm --set plant.nosuch=1",
+                                     "env PATH=/nonexistent");
+  CHECK(bad.code == 2);
+  CHECK(bad.out.find("nosuch") != std::string::npos);
+  const auto none = test::aidrive_cli("study " + file + " --on slurm", "env PATH=/nonexistent");
+  CHECK(none.code == 1);
+  CHECK(none.out.find("sbatch is not on PATH") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "logs/a/outcome.yaml"));
 }
