@@ -4,9 +4,16 @@
 # removed however the program ends: passing, failing, crashing or timing out.
 #   tests/slurm/with_cluster.sh SOURCE_DIR SECONDS PROGRAM [ARGS...]
 # SECONDS bounds the program (below ctest's timeout, so that the trap always runs).
+# Exit 77 (skipped) when not run as root.
 set -euo pipefail
 src=$1 seconds=$2
 shift 2
+# slurmd starts every job as its user, which only root can do: elsewhere the test is
+# skipped (ctest's SKIP_RETURN_CODE).
+if [ "$(id -u)" != 0 ]; then
+  echo "with_cluster.sh: skipped: the one-node SLURM cluster runs as root"
+  exit 77
+fi
 root=$(mktemp -d "${TMPDIR:-/tmp}/aidrive-slurm.XXXXXX")
 cleanup() {
   local code=$?
