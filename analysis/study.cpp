@@ -513,7 +513,13 @@ std::optional<RunOutcome> run_one(const Study& s, const RunSpec& r, const Loaded
   record.exit_status = 0;
   try {
     RunStats st = sim.run();
-    if (st.interrupted) return std::nullopt;
+    if (st.interrupted) {  // its log and record stay, saying so; no outcome
+      record.stats = &sim.stats();
+      record.exit_status = 130;
+      record.message = fmt::format("interrupted at t = {:.3f} s", st.t_end);
+      write_run_record(dir + "/run.yaml", loaded, record);
+      return std::nullopt;
+    }
     o.ok = st.completed;
     o.t_end = st.t_end;
   } catch (const RuntimeError& e) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <thread>
 
 #include "analysis/slurm.hpp"
 #include "analysis/study.hpp"
@@ -231,4 +232,28 @@ TEST_CASE("a study on SLURM checks every run before submitting and names a missi
   CHECK(none.code == 1);
   CHECK(none.out.find("sbatch is not on PATH") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "logs/a/outcome.yaml"));
+}
+
+TEST_CASE("a run stopped half-way keeps its log and a record that says so, without an outcome",
+          "[analysis][study][slurm]") {
+  const fs::path dir = fs::temp_directory_path() / "aidrive_study_stop_mid_run";
+  const Study s = load_study(write_study(dir));
+  std::atomic<bool> stop{false};
+  StudyOptions opt = quiet_options();
+  opt.only = "b";
+  opt.overrides = {parse_override("time.clock=wall"), parse_override("time.duration=20")};
+  opt.stop = &stop;
+  // The flag goes up once the run has started logging (paced by the wall clock, it
+  // would take 20 s).
+  std::thread stopper([&] {
+    while (!fs::exists(dir / "logs/b/log.csv")) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    stop = true;
+  });
+  CHECK_THROWS_AS(run_study(s, test::all_blocks(), opt), StudyInterrupted);
+  stopper.join();
+  CHECK_FALSE(fs::exists(study_parts::outcome_path(s, "b")));
+  const std::string record = test::file_bytes((dir / "logs/b/run.yaml").string());
+  CHECK(record.find("exit: 130") != std::string::npos);
+  CHECK(record.find("interrupted at t = ") != std::string::npos);
 }
