@@ -134,9 +134,10 @@ int exit_code(const std::string& text) {
 // cause last, e.g. "failed to fetch config" after the DNS lookup that failed).
 std::string message(const CommandResult& r, const std::string& program) {
   if (r.exit_code == 127 && r.err == "cannot start the program\n")
-    return fmt::format("{} is not on PATH (--on slurm needs SLURM's sbatch, scontrol and "
-                       "scancel)",
-                       program);
+    return fmt::format(
+        "{} is not on PATH (--on slurm needs SLURM's sbatch, scontrol and "
+        "scancel)",
+        program);
   std::string text = r.err.empty() ? r.out : r.err, out;
   std::stringstream ss(text);
   for (std::string line; std::getline(ss, line);)
@@ -149,10 +150,9 @@ std::string message(const CommandResult& r, const std::string& program) {
 TaskState classify(const std::string& s) {
   static const std::set<std::string> pending = {"PENDING", "REQUEUED", "REQUEUE_HOLD",
                                                 "REQUEUE_FED", "RESV_DEL_HOLD"};
-  static const std::set<std::string> failed = {"FAILED",    "CANCELLED",  "TIMEOUT",
-                                               "OUT_OF_MEMORY", "NODE_FAIL", "PREEMPTED",
-                                               "BOOT_FAIL", "DEADLINE",   "REVOKED",
-                                               "SPECIAL_EXIT"};
+  static const std::set<std::string> failed = {
+      "FAILED",    "CANCELLED", "TIMEOUT",  "OUT_OF_MEMORY", "NODE_FAIL",
+      "PREEMPTED", "BOOT_FAIL", "DEADLINE", "REVOKED",       "SPECIAL_EXIT"};
   if (s == "COMPLETED") return TaskState::done;
   if (pending.count(s)) return TaskState::pending;
   if (failed.count(s)) return TaskState::failed;
@@ -184,7 +184,8 @@ std::string submit(const std::vector<std::string>& args) {
   // --parsable prints "JOBID" or "JOBID;CLUSTER".
   const std::string id = r.out.substr(0, r.out.find_first_of(";\n"));
   if (r.exit_code != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
-    throw RuntimeError(fmt::format("sbatch failed (exit {}): {}", r.exit_code, message(r, "sbatch")));
+    throw RuntimeError(
+        fmt::format("sbatch failed (exit {}): {}", r.exit_code, message(r, "sbatch")));
   return id;
 }
 
@@ -192,8 +193,8 @@ std::vector<TaskStatus> array_tasks(const std::string& job_id) {
   const CommandResult r = run_command({"scontrol", "-o", "show", "job", job_id});
   if (r.exit_code != 0) {
     if (r.err.find("Invalid job id") != std::string::npos) return {};
-    throw RuntimeError(fmt::format("scontrol show job {} failed (exit {}): {}", job_id,
-                                   r.exit_code, message(r, "scontrol")));
+    throw RuntimeError(fmt::format("scontrol show job {} failed (exit {}): {}", job_id, r.exit_code,
+                                   message(r, "scontrol")));
   }
   return parse_job_records(r.out);
 }

@@ -9,7 +9,7 @@
 namespace aidrive {
 
 struct CommandResult {
-  int exit_code = 0;  ///< the program's exit status; 127 when it cannot start, 128+N on signal N
+  int exit_code = 0;     ///< the program's exit status; 127 when it cannot start, 128+N on signal N
   std::string out, err;  ///< what it wrote to stdout and stderr
 };
 
@@ -23,7 +23,7 @@ namespace slurm {
 enum class TaskState { pending, running, done, failed };
 
 struct TaskStatus {
-  int index = 0;          ///< the array task index (SLURM_ARRAY_TASK_ID)
+  int index = 0;  ///< the array task index (SLURM_ARRAY_TASK_ID)
   TaskState state = TaskState::pending;
   std::string job_state;  ///< SLURM's word: PENDING, RUNNING, COMPLETED, FAILED, CANCELLED, ...
   int exit_code = 0;      ///< the batch script's exit code; 128+N when killed by signal N

@@ -34,7 +34,9 @@ struct Submission {
   int tasks = 0, runs_per_task = 1;
 };
 
-std::string absolute(const std::string& p) { return fs::absolute(p).lexically_normal().string(); }
+std::string absolute(const std::string& p) {
+  return fs::absolute(p).lexically_normal().string();
+}
 
 // <logs>/slurm/submission-N.yaml with the first free N (earlier ones stay for reference).
 std::string next_study_file(const std::string& dir) {
@@ -56,8 +58,8 @@ std::string task_log(const Submission& sub, int task) {
 
 // sbatch's arguments: the array, where its output goes, the user's options, then
 // the script and the task's command line.
-std::vector<std::string> sbatch_args(const Study& s, const StudyOptions& opt,
-                                     const Submission& sub, const std::string& script) {
+std::vector<std::string> sbatch_args(const Study& s, const StudyOptions& opt, const Submission& sub,
+                                     const std::string& script) {
   const SlurmOptions& so = opt.slurm;
   std::vector<std::string> a = {
       fmt::format("--array=0-{}{}", sub.tasks - 1,
@@ -96,10 +98,10 @@ Submission submit(const Study& s, const std::vector<const RunSpec*>& runs,
   sub.tasks = static_cast<int>((runs.size() + sub.runs_per_task - 1) / sub.runs_per_task);
   sub.job_id = slurm::submit(sbatch_args(s, opt, sub, script));
   if (opt.progress)
-    opt.progress(fmt::format("slurm: job {}: {} tasks of up to {} runs ({}); task output in "
-                             "{}/job-{}_TASK.log",
-                             sub.job_id, sub.tasks, sub.runs_per_task, sub.study_file, sub.dir,
-                             sub.job_id));
+    opt.progress(
+        fmt::format("slurm: job {}: {} tasks of up to {} runs ({}); task output in "
+                    "{}/job-{}_TASK.log",
+                    sub.job_id, sub.tasks, sub.runs_per_task, sub.study_file, sub.dir, sub.job_id));
   return sub;
 }
 
@@ -178,8 +180,8 @@ std::map<int, slurm::TaskStatus> wait_for(const Submission& sub, const StudyOpti
     last = now;
     const Counts c = count(last);
     if (c != shown && opt.progress)
-      opt.progress(fmt::format("slurm: job {}: {} pending, {} running, {} done, {} failed", sub.job_id,
-                               c.pending, c.running, c.done, c.failed));
+      opt.progress(fmt::format("slurm: job {}: {} pending, {} running, {} done, {} failed",
+                               sub.job_id, c.pending, c.running, c.done, c.failed));
     shown = c;
     if (!active(last)) return last;
   }
@@ -219,8 +221,8 @@ std::vector<FailedTask> failed_tasks(const Study& s, const std::vector<const Run
 std::string failure_text(const std::vector<FailedTask>& failed, std::size_t runs) {
   std::size_t missing = 0;
   for (const auto& f : failed) missing += f.runs.size();
-  std::string text = fmt::format("{} of {} runs have no outcome (their SLURM tasks ended without one):",
-                                 missing, runs);
+  std::string text = fmt::format(
+      "{} of {} runs have no outcome (their SLURM tasks ended without one):", missing, runs);
   for (const auto& f : failed) {
     text += fmt::format("\n  run{} '{}': task {} of job {}: {}, exit code {}, log {}",
                         f.runs.size() > 1 ? "s" : "", fmt::join(f.runs, "', '"), f.task, f.job_id,
@@ -241,10 +243,11 @@ std::string run_on_slurm(const Study& s, const std::vector<const RunSpec*>& runs
     states = wait_for(sub, opt);
   } catch (const StudyInterrupted& e) {
     std::size_t kept = 0;
-    for (const auto* r : runs) kept += read_outcome(outcome_path(s, r->name), fingerprint(s, *r, opt)).has_value();
-    throw StudyInterrupted(fmt::format(
-        "{}; {} of {} runs have their outcome, --retry-failed runs the others", e.what(), kept,
-        runs.size()));
+    for (const auto* r : runs)
+      kept += read_outcome(outcome_path(s, r->name), fingerprint(s, *r, opt)).has_value();
+    throw StudyInterrupted(
+        fmt::format("{}; {} of {} runs have their outcome, --retry-failed runs the others",
+                    e.what(), kept, runs.size()));
   }
   const auto failed = failed_tasks(s, runs, opt, sub, states);
   if (!failed.empty()) throw StudyTasksFailed(failure_text(failed, runs.size()), failed);

@@ -123,17 +123,22 @@ TEST_CASE("the study file of a SLURM task loads back to the same runs and metric
   // A different override is a different specification.
   StudyOptions other = opt;
   other.overrides = {parse_override("params.omega2=10")};
-  CHECK(study_parts::fingerprint(s, s.runs[0], other) != study_parts::fingerprint(s, s.runs[0], opt));
+  CHECK(study_parts::fingerprint(s, s.runs[0], other) !=
+        study_parts::fingerprint(s, s.runs[0], opt));
 }
 
 TEST_CASE("scontrol's records of an array give each task's state and exit code",
           "[analysis][slurm]") {
   const std::string text =
-      "JobId=7 ArrayJobId=7 ArrayTaskId=4-6,9%2 JobName=aidrive-s JobState=PENDING Reason=JobArrayTaskLimit ExitCode=0:0 StdOut=/a b/job-7_4294967294.log\n"
-      "JobId=9 ArrayJobId=7 ArrayTaskId=1 JobName=aidrive-s JobState=RUNNING Reason=None ExitCode=0:0\n"
+      "JobId=7 ArrayJobId=7 ArrayTaskId=4-6,9%2 JobName=aidrive-s JobState=PENDING "
+      "Reason=JobArrayTaskLimit ExitCode=0:0 StdOut=/a b/job-7_4294967294.log\n"
+      "JobId=9 ArrayJobId=7 ArrayTaskId=1 JobName=aidrive-s JobState=RUNNING Reason=None "
+      "ExitCode=0:0\n"
       "JobId=8 ArrayJobId=7 ArrayTaskId=0 JobName=x JobState=COMPLETED Reason=None ExitCode=0:0\n"
-      "JobId=10 ArrayJobId=7 ArrayTaskId=2 JobName=JobState=COMPLETED JobState=FAILED Reason=NonZeroExitCode ExitCode=2:0\n"
-      "JobId=11 ArrayJobId=7 ArrayTaskId=3 JobName=aidrive-s JobState=CANCELLED Reason=None ExitCode=0:15\n";
+      "JobId=10 ArrayJobId=7 ArrayTaskId=2 JobName=JobState=COMPLETED JobState=FAILED "
+      "Reason=NonZeroExitCode ExitCode=2:0\n"
+      "JobId=11 ArrayJobId=7 ArrayTaskId=3 JobName=aidrive-s JobState=CANCELLED Reason=None "
+      "ExitCode=0:15\n";
   const auto tasks = slurm::parse_job_records(text);
   REQUIRE(tasks.size() == 8);
   CHECK(tasks[0].index == 4);
@@ -164,8 +169,9 @@ TEST_CASE("a command's arguments reach it as given, without a shell", "[analysis
   CHECK(run_command({"/nonexistent/sbatch"}).exit_code == 127);
 }
 
-TEST_CASE("with retry_failed a study runs only the runs without an outcome and builds the same table",
-          "[analysis][study][slurm]") {
+TEST_CASE(
+    "with retry_failed a study runs only the runs without an outcome and builds the same table",
+    "[analysis][study][slurm]") {
   const fs::path dir = fs::temp_directory_path() / "aidrive_retry_failed";
   const Study s = load_study(write_study(dir));
   run_study(s, test::all_blocks(), quiet_options());
@@ -246,7 +252,8 @@ TEST_CASE("a run stopped half-way keeps its log and a record that says so, witho
   // The flag goes up once the run has started logging (paced by the wall clock, it
   // would take 20 s).
   std::thread stopper([&] {
-    while (!fs::exists(dir / "logs/b/log.csv")) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (!fs::exists(dir / "logs/b/log.csv"))
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     stop = true;
   });

@@ -36,10 +36,10 @@ StudyDir write_study(const std::string& name, const std::vector<std::string>& ru
   s.csv = (s.dir / "RESULTS.csv").string();
   s.report = (s.dir / "RESULTS.md").string();
   std::ofstream f(s.file);
-  f << "study: " << name << "\nlogs: " << (s.dir / "logs").string()
-    << "\nreport: " << s.report << "\nfigures: " << (s.dir / "figures").string()
-    << "\nrun_figures: false\n" << extra << "defaults: {diagram: "
-    << aidrive::test::source_path("examples/damped_oscillator.yaml")
+  f << "study: " << name << "\nlogs: " << (s.dir / "logs").string() << "\nreport: " << s.report
+    << "\nfigures: " << (s.dir / "figures").string() << "\nrun_figures: false\n"
+    << extra
+    << "defaults: {diagram: " << aidrive::test::source_path("examples/damped_oscillator.yaml")
     << ", set: [time.duration=2, log.rate=50]}\nruns:\n";
   for (const auto& r : runs) f << "  - " << r << "\n";
   f << "metrics:\n"
@@ -83,15 +83,16 @@ TEST_CASE("a 20-run study through SLURM writes the local run's table and report 
         std::string::npos);
 }
 
-TEST_CASE("a failed SLURM task is reported with its runs, exit code and log, and --retry-failed "
-          "runs only them",
-          "[slurm]") {
+TEST_CASE(
+    "a failed SLURM task is reported with its runs, exit code and log, and --retry-failed "
+    "runs only them",
+    "[slurm]") {
   // bad logs no plant output, so its metrics fail in the task (exit 2), after run a of
   // the same task has finished.
-  StudyDir s = write_study("retry", {"{name: a, set: [params.damping=0.5]}",
-                                     "{name: bad, set: [params.damping=1, 'log.signals=[force.out]']}",
-                                     "{name: c, set: [params.damping=2]}",
-                                     "{name: d, set: [params.damping=3]}"});
+  StudyDir s = write_study(
+      "retry", {"{name: a, set: [params.damping=0.5]}",
+                "{name: bad, set: [params.damping=1, 'log.signals=[force.out]']}",
+                "{name: c, set: [params.damping=2]}", "{name: d, set: [params.damping=3]}"});
   const auto first = aidrive_cli("study " + s.file + " --no-figures --on slurm --runs-per-task 2");
   INFO(first.out);
   CHECK(first.code == 1);
@@ -125,9 +126,10 @@ TEST_CASE("Ctrl-C cancels the array, keeps the finished runs and --retry-failed 
   // (after 4 s) some have finished and one runs.
   std::vector<std::string> runs;
   for (int k = 0; k < 4; ++k)
-    runs.push_back(fmt::format("{{name: w{}, set: [params.damping={}, time.duration=1.5, "
-                               "time.clock=wall]}}",
-                               k, 1 + k));
+    runs.push_back(
+        fmt::format("{{name: w{}, set: [params.damping={}, time.duration=1.5, "
+                    "time.clock=wall]}}",
+                    k, 1 + k));
   const StudyDir s = write_study("interrupt", runs);
   const auto stopped = aidrive_cli("study " + s.file + " --no-figures --on slurm --max-parallel 1",
                                    "timeout --preserve-status -s INT 4");
