@@ -5,7 +5,7 @@
 #                   with slurm-wlm installed, the slurm: test starts its own one-node
 #                   SLURM cluster on loopback and always stops it);
 #   2. build-asan/  the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
-#                   (without ROS, the Python package and the Catch tests tagged
+#                   (without ROS, the Python package, the thesis tests and the Catch tests tagged
 #                   [no-asan], see tests/CMakeLists.txt), any report fails the test
 #                   that triggered it;
 #   3. build-fuzz/  the diagram-loader fuzzer (clang, libFuzzer) for 30 s on the
@@ -51,8 +51,13 @@ if [ "${AIDRIVE_SANITIZERS:-1}" != 0 ]; then
     cmake -S . -B build-asan -DAIDRIVE_WITH_ROS2=OFF >/dev/null
   grep -q '^AIDRIVE_WITH_PYTHON:BOOL=OFF' build-asan/CMakeCache.txt ||
     cmake -S . -B build-asan -DAIDRIVE_WITH_PYTHON=OFF >/dev/null
-  # The CLI and the test executables only (the benchmarks are not run here).
-  mapfile -t targets < <(cmake --build build-asan --target help | sed -n 's/^\.\.\. \(aidrive\|test_[a-z_]*\)$/\1/p')
+  # The CLI and the test executables only (the benchmarks are not run here), without
+  # test_thesis: its tests run the shipped thesis diagrams for seconds to check the
+  # thesis' numbers; the same blocks, solvers and diagrams run here under the blocks',
+  # layers', plant's, solvers' and stability tests, and under ASan the thesis tests took
+  # ~2 min of this stage (build and run) that CI's 30 minutes no longer have.
+  mapfile -t targets < <(cmake --build build-asan --target help |
+    sed -n 's/^\.\.\. \(aidrive\|test_[a-z_]*\)$/\1/p' | grep -vx test_thesis)
   cmake --build build-asan -j"$jobs" --target "${targets[@]}"
   # Leaks, heap errors and undefined behaviour all abort the test with a report.
   # The mutation check is left to stage 1: it reruns the same tests with faults put
@@ -61,7 +66,7 @@ if [ "${AIDRIVE_SANITIZERS:-1}" != 0 ]; then
   # memory checks, and it would start a second cluster.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" -E '^(mutation|slurm):'
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" -E '^(mutation|slurm|thesis):|^test_thesis_NOT_BUILT'
 fi
 
 if ((fuzz_seconds > 0)); then
