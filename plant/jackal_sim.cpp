@@ -33,6 +33,7 @@ const char* const kPositive[] = {"battery_voltage",
                                  "wheel_inertia",
                                  "transmission_stiffness",
                                  "drivetrain_coulomb_speed",
+                                 "drivetrain_stribeck_speed",
                                  "mass",
                                  "yaw_inertia",
                                  "wheelbase",
@@ -47,6 +48,8 @@ const char* const kPositive[] = {"battery_voltage",
 const char* const kNonNegative[] = {"transmission_damping",
                                     "drivetrain_viscous",
                                     "drivetrain_coulomb",
+                                    "drivetrain_stribeck_peak",
+                                    "com_height",
                                     "encoder_counts_per_rev",
                                     "encoder_noise",
                                     "encoder_latency",
@@ -114,15 +117,25 @@ BlockDoc jackal_sim_doc() {
        {"drivetrain_viscous", "", "viscous friction per side at the wheel axle, N m s/rad"},
        {"drivetrain_coulomb", "", "Coulomb friction per side at the wheel axle, N m"},
        {"drivetrain_coulomb_speed", "", "smoothing speed of the Coulomb friction, rad/s"},
+       {"drivetrain_stribeck_peak", "",
+        "breakaway torque per side at rest above drivetrain_coulomb, N m (0: no Stribeck peak)"},
+       {"drivetrain_stribeck_speed", "",
+        "speed over which the breakaway torque falls to the Coulomb level, rad/s"},
        {"mass", "", "total mass, kg"},
        {"yaw_inertia", "", "total yaw inertia, kg m^2"},
        {"wheelbase", "", "front-rear axle distance, m"},
        {"track", "", "left-right wheel distance, m"},
        {"wheel_radius", "", "m"},
-       {"gravity", "", "m/s^2 (normal load per wheel: mass gravity / 4)"},
+       {"gravity", "", "m/s^2 (static normal loads: mass gravity, split by front_load_fraction)"},
+       {"front_load_fraction", "",
+        "share of the weight on the front axle (0.5: centre of mass at the geometric centre)"},
+       {"com_height", "",
+        "height of the centre of mass for the lateral load transfer in a turn, m (0: none)"},
        {"mu_kinetic", "", "[longitudinal, lateral] kinetic friction coefficients"},
        {"mu_static", "", "[longitudinal, lateral] static friction coefficients (>= kinetic)"},
-       {"stribeck_velocity", "", "slip speed of the static-to-kinetic transition, m/s"},
+       {"stribeck_velocity", "",
+        "slip speed of the static-to-kinetic transition, m/s (a number or [longitudinal, "
+        "lateral])"},
        {"stribeck_exponent", "", "shape of that transition, exp(-(|s|/v_s)^delta)"},
        {"bristle_stiffness", "", "[longitudinal, lateral] tyre stiffness per wheel, N/m"},
        {"bristle_damping", "", "[longitudinal, lateral] bristle damping per wheel, N s/m"},
@@ -170,15 +183,26 @@ Built make_jackal_sim(const Params& p) {
   p.integer("encoder_latency");
 
   const double gear = p.number("gear_ratio");
+  const double front = p.number("front_load_fraction");
+  p.require(front > 0 && front < 1, "front_load_fraction", "must be in (0, 1)");
   const double half_base = p.number("wheelbase") / 2, half_track = p.number("track") / 2;
+  // The centre of mass lies (2 f - 1) a ahead of the geometric centre, so that the
+  // static moment balance N_f (a - x_c) = N_r (a + x_c) puts the share f on the front axle.
+  const double com_ahead = (2 * front - 1) * half_base;
+  const double x_front = half_base - com_ahead, x_rear = -half_base - com_ahead;
   Eigen::MatrixXd positions(kSides * kWheelsPerSide,
                             2);  // front left, rear left, front right, rear right
-  positions << half_base, half_track, -half_base, half_track, half_base, -half_track, -half_base,
-      -half_track;
+  positions << x_front, half_track, x_rear, half_track, x_front, -half_track, x_rear, -half_track;
   Eigen::VectorXd sides(kSides * kWheelsPerSide);
   sides << 0, 0, 1, 1;
-  const double normal_load = p.number("mass") * p.number("gravity") / (kSides * kWheelsPerSide);
   const std::string& where_mass = p.where("mass");
+  const double weight = p.number("mass") * p.number("gravity");
+  Value normal_load = Value::number(weight / (kSides * kWheelsPerSide), where_mass);
+  if (front != 0.5) {  // per wheel, in the order of `positions`
+    const double n_front = weight * front / kSides, n_rear = weight * (1 - front) / kSides;
+    normal_load = Value::vector(Eigen::Vector4d(n_front, n_rear, n_front, n_rear),
+                                p.where("front_load_fraction"));
+  }
 
   Composite c;
   auto add = [&c](const std::string& name, std::unique_ptr<Block> block) {
@@ -204,13 +228,15 @@ Built make_jackal_sim(const Params& p) {
               .copy("drivetrain_viscous", "viscous")
               .copy("drivetrain_coulomb", "coulomb")
               .copy("drivetrain_coulomb_speed", "coulomb_speed")
+              .copy("drivetrain_stribeck_peak", "stribeck_peak")
+              .copy("drivetrain_stribeck_speed", "stribeck_speed")
               .params()));
   add("contact", std::make_unique<WheelContact>(
                      PartParams(p, "contact", "wheel_contact")
                          .set("wheel_positions", Value::matrix(positions, p.where("wheelbase")))
                          .set("wheel_sides", Value::vector(sides))
                          .copy("wheel_radius")
-                         .set("normal_load", Value::number(normal_load, where_mass))
+                         .set("normal_load", normal_load)
                          .copy("mu_kinetic")
                          .copy("mu_static")
                          .copy("stribeck_velocity")
@@ -219,6 +245,8 @@ Built make_jackal_sim(const Params& p) {
                          .copy("bristle_damping")
                          .copy("damping_velocity")
                          .copy("slip_viscous")
+                         .copy("com_height")
+                         .copy("mass")
                          .set("on_box", Value::boolean(on_box, p.where("on_box")))
                          .params()));
   add("chassis",

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "plant/sizes.hpp"
@@ -11,6 +12,7 @@ namespace aidrive {
 namespace {
 enum In { kWheelSpeed, kTwist };
 enum Out { kWrench, kLoad, kEnergy };
+constexpr double kLiftFloor = 0.05;  // a wheel keeps this share of its static load
 
 Eigen::Vector2d pair(const Params& p, const std::string& name) {
   Eigen::VectorXd v = p.vector(name);
@@ -33,11 +35,17 @@ BlockDoc WheelContact::doc() {
        {"normal_load", "", "N per wheel (a number for all, or k numbers), newton"},
        {"mu_kinetic", "", "[longitudinal, lateral] kinetic friction coefficients mu_k"},
        {"mu_static", "", "[longitudinal, lateral] static friction coefficients mu_s >= mu_k"},
-       {"stribeck_velocity", "", "v_s, m/s: slip speed of the static-to-kinetic transition"},
+       {"stribeck_velocity", "",
+        "v_s, m/s: slip speed of the static-to-kinetic transition (a number, or "
+        "[longitudinal, lateral])"},
        {"bristle_stiffness", "", "sigma0 [longitudinal, lateral], N/m: tyre compliance"},
        {"bristle_damping", "", "sigma1 [longitudinal, lateral], N s/m: bristle damping at stick"},
        {"damping_velocity", "", "v_d, m/s: slip speed over which sigma1 fades (passivity)"},
        {"slip_viscous", "0", "sigma2 [longitudinal, lateral], N s/m: viscous slip friction"},
+       {"com_height", "0",
+        "h, m: height of the centre of mass for the lateral load transfer of a turn "
+        "(0: none, the normal loads stay as given)"},
+       {"mass", "0", "m, kg: the vehicle's mass for the load transfer (needed when com_height > 0)"},
        {"on_box", "false", "wheels suspended: no ground contact, every force zero"}},
       {{"wheel_speed", "max(wheel_sides)+1", "wheel speed per side, rad/s"},
        {"twist", "3", "body velocity [v_x, v_y, omega] (body frame), m/s, rad/s"}},
@@ -55,7 +63,7 @@ WheelContact::WheelContact(const Params& p)
       sigma0_(pair(p, "bristle_stiffness")),
       sigma1_(pair(p, "bristle_damping")),
       sigma2_(p.has("slip_viscous") ? pair(p, "slip_viscous") : Eigen::Vector2d::Zero()),
-      stribeck_velocity_(p.number("stribeck_velocity")),
+      stribeck_velocity_(pair(p, "stribeck_velocity")),
       stribeck_exponent_(p.number("stribeck_exponent")),
       damping_velocity_(p.number("damping_velocity")),
       on_box_(p.boolean("on_box", false)) {
@@ -79,7 +87,7 @@ WheelContact::WheelContact(const Params& p)
   p.require((mu_k_.array() > 0).all(), "mu_kinetic", "must be positive");
   p.require((mu_s_.array() >= mu_k_.array()).all(), "mu_static",
             "must be at least mu_kinetic (static friction exceeds kinetic friction)");
-  p.require(stribeck_velocity_ > 0, "stribeck_velocity", "must be positive");
+  p.require((stribeck_velocity_.array() > 0).all(), "stribeck_velocity", "must be positive");
   p.require(stribeck_exponent_ > 0, "stribeck_exponent", "must be positive");
   p.require((sigma0_.array() > 0).all(), "bristle_stiffness", "must be positive");
   p.require((sigma1_.array() >= 0).all(), "bristle_damping", "must not be negative");
@@ -96,6 +104,14 @@ WheelContact::WheelContact(const Params& p)
               fmt::format("{} exceeds {:.4g}: the contact would not be passive (it could create "
                           "energy); lower it or damping_velocity",
                           sigma1_[j], bound));
+  }
+  const double height = p.number("com_height", 0.0), mass = p.number("mass", 0.0);
+  p.require(height >= 0, "com_height", "must not be negative");
+  if (height > 0) {
+    p.require(mass > 0, "mass", "must be positive when com_height is (the load transfer needs it)");
+    const double sum_y2 = positions_.col(1).squaredNorm();
+    p.require(sum_y2 > 0, "com_height", "needs wheels off the centre line (y != 0)");
+    transfer_ = mass * height / sum_y2;
   }
   add_input("wheel_speed", sides_count_);
   add_input("twist", 3);
@@ -120,20 +136,43 @@ WheelContact::Patch WheelContact::patch(const Context& c, int i) const {
   out.slip = {twist[0] - twist[2] * y - radius_ * w[sides_[i]], twist[1] + twist[2] * x};
   const Eigen::Vector2d z = c.xc.segment<2>(2 * i);
   const double speed = out.slip.norm();
-  const double u = speed / stribeck_velocity_;
-  const double stribeck =  // exp(-x^delta), the usual Gaussian shape without pow()
-      std::exp(stribeck_exponent_ == 2.0 ? -u * u : -std::pow(u, stribeck_exponent_));
-  const Eigen::Vector2d mu = mu_k_ + (mu_s_ - mu_k_) * stribeck;  // mu_j(|s|)
-  const double m_slip = mu.cwiseProduct(out.slip).norm();         // |M s|
+  Eigen::Vector2d mu;  // mu_j(|s|)
+  for (int j = 0; j < 2; ++j) mu[j] = mu_k_[j] + (mu_s_[j] - mu_k_[j]) * stribeck(speed, j);
+  const double m_slip = mu.cwiseProduct(out.slip).norm();  // |M s|
+  const double load = normal_load(c, i);
   const double q = speed / damping_velocity_;
   const double fade = std::exp(-q * q);
   for (int j = 0; j < 2; ++j) {
-    const double alpha = sigma0_[j] * m_slip / (normal_[i] * mu[j] * mu[j]);
+    const double alpha = sigma0_[j] * m_slip / (load * mu[j] * mu[j]);
     out.zdot[j] = out.slip[j] - alpha * z[j];  // z' = s - sigma0 |M s| / (N mu^2) z
     out.force[j] =
         -(sigma0_[j] * z[j] + sigma1_[j] * fade * out.zdot[j] + sigma2_[j] * out.slip[j]);
   }
   return out;
+}
+
+double WheelContact::stribeck(double speed, int j) const {
+  const double u = speed / stribeck_velocity_[j];
+  // exp(-u^delta), the usual Gaussian shape without pow()
+  return std::exp(stribeck_exponent_ == 2.0 ? -u * u : -std::pow(u, stribeck_exponent_));
+}
+
+// N_i = N0_i - (m h / sum y^2) a_y y_i with a_y = omega v_x, at least 5 % of N0_i.
+double WheelContact::normal_load(const Context& c, int i) const {
+  if (transfer_ == 0.0) return normal_[i];
+  const Vector& twist = c.u(kTwist);
+  const double n = normal_[i] - transfer_ * twist[2] * twist[0] * positions_(i, 1);
+  return std::max(n, kLiftFloor * normal_[i]);
+}
+
+// dN_i / d[v_x, v_y, omega]; zero where the floor holds it.
+Eigen::RowVector3d WheelContact::normal_load_partials(const Context& c, int i) const {
+  const Vector& twist = c.u(kTwist);
+  const double y = positions_(i, 1);
+  if (transfer_ == 0.0 ||
+      normal_[i] - transfer_ * twist[2] * twist[0] * y < kLiftFloor * normal_[i])
+    return Eigen::RowVector3d::Zero();
+  return {-transfer_ * twist[2] * y, 0.0, -transfer_ * twist[0] * y};
 }
 
 // The derivatives of patch() by the chain rule. |s| has a corner at zero
@@ -149,13 +188,19 @@ WheelContact::PatchPartials WheelContact::patch_partials(const Context& c, int i
   const double speed = s.norm();
   const Eigen::RowVector2d dspeed =
       speed > 0 ? Eigen::RowVector2d(s.transpose() / speed) : Eigen::RowVector2d::Zero();
-  const double u = speed / stribeck_velocity_, delta = stribeck_exponent_;
-  const double ud = delta == 2.0 ? u * u : std::pow(u, delta);
-  const double stribeck = std::exp(-ud);
-  // d exp(-u^delta)/d|s| = -delta u^(delta - 1) exp(-u^delta) / v_s
-  const double dstribeck = speed > 0 ? -delta * ud / u * stribeck / stribeck_velocity_ : 0.0;
-  const Eigen::Vector2d mu = mu_k_ + (mu_s_ - mu_k_) * stribeck;
-  const Eigen::Matrix2d dmu = (mu_s_ - mu_k_) * (dstribeck * dspeed);  // dmu_j/ds_k
+  const double delta = stribeck_exponent_;
+  Eigen::Vector2d mu;
+  Eigen::Matrix2d dmu;  // dmu_j/ds_k
+  for (int j = 0; j < 2; ++j) {
+    const double u = speed / stribeck_velocity_[j];
+    const double ud = delta == 2.0 ? u * u : std::pow(u, delta);
+    const double st = std::exp(-ud);
+    // d exp(-u^delta)/d|s| = -delta u^(delta - 1) exp(-u^delta) / v_s
+    const double dst = speed > 0 ? -delta * ud / u * st / stribeck_velocity_[j] : 0.0;
+    mu[j] = mu_k_[j] + (mu_s_[j] - mu_k_[j]) * st;
+    dmu.row(j) = (mu_s_[j] - mu_k_[j]) * (dst * dspeed);
+  }
+  const double load = normal_load(c, i);
   const Eigen::Vector2d ms = mu.cwiseProduct(s);                        // M s
   const double m_slip = ms.norm();
   Eigen::Matrix2d dms = s.asDiagonal() * dmu;  // d(M s)_j/ds_k = dmu_j/ds_k s_j + mu_j
@@ -168,7 +213,7 @@ WheelContact::PatchPartials WheelContact::patch_partials(const Context& c, int i
   d.zdot_z.setZero();
   d.force_z.setZero();
   for (int j = 0; j < 2; ++j) {
-    const double mj = mu[j], k = sigma0_[j] / normal_[i];
+    const double mj = mu[j], k = sigma0_[j] / load;
     const double alpha = k * m_slip / (mj * mj);
     const Eigen::RowVector2d dalpha = k * (dm_slip / (mj * mj) - 2.0 * m_slip * dmu.row(j) / (mj * mj * mj));
     const double zdot = s[j] - alpha * z[j];
@@ -177,6 +222,8 @@ WheelContact::PatchPartials WheelContact::patch_partials(const Context& c, int i
     d.zdot_z(j, j) = -alpha;
     d.force_s.row(j) = -(sigma1_[j] * (zdot * dfade + fade * d.zdot_s.row(j)) + sigma2_[j] * e);
     d.force_z(j, j) = -(sigma0_[j] + sigma1_[j] * fade * d.zdot_z(j, j));
+    d.zdot_n[j] = alpha * z[j] / load;  // d alpha/dN = -alpha/N
+    d.force_n[j] = -sigma1_[j] * fade * d.zdot_n[j];
   }
   return d;
 }
@@ -231,6 +278,11 @@ void WheelContact::jacobian(const Context& c, BlockJacobian& J) {
     J.dy_dx[kLoad].block<1, 2>(side, 2 * i) += radius_ * d.force_z.row(0);
     J.dy_du_of(kLoad, kTwist).row(side) += radius_ * d.force_s.row(0) * s_twist;
     J.dy_du_of(kLoad, kWheelSpeed)(side, side) += radius_ * d.force_s.row(0).dot(s_w);
+    if (transfer_ == 0.0) continue;
+    const Eigen::RowVector3d n_twist = normal_load_partials(c, i);  // the load transfer
+    J.dx_du[kTwist].middleRows<2>(2 * i) += d.zdot_n * n_twist;
+    J.dy_du_of(kWrench, kTwist) += sum * d.force_n * n_twist;
+    J.dy_du_of(kLoad, kTwist).row(side) += radius_ * d.force_n[0] * n_twist;
   }
 }
 

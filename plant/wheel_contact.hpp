@@ -14,7 +14,15 @@
 // ellipse (F_x/mu_x)^2 + (F_y/mu_y)^2 = N^2 that dissipates most (maximum
 // dissipation), reduced to Coulomb friction mu_k N at high slip and rising
 // to mu_s N near zero slip. The velocity-dependent sigma1 keeps the model
-// passive (checked at construction, docs/plant.md).
+// passive (checked at construction, docs/plant.md). v_s may differ per axis
+// ([longitudinal, lateral]; one number: the same for both).
+// Normal load: N_i per wheel (a static front-rear split comes in through the
+// positions and loads given), and with com_height h > 0 the lateral load transfer
+// of a turn: the centripetal acceleration a_y = omega v_x at the height h of the
+// centre of mass loads the outer wheels, N_i = N0_i - m h a_y y_i / sum_k y_k^2
+// (the roll-moment balance sum_i (N_i - N0_i) y_i = -m h a_y of a rigid chassis
+// without suspension; Wong, "Theory of Ground Vehicles", 4th ed., 2008, ch. 5 on
+// lateral load transfer), each at least 5 % of N0_i (a wheel about to lift).
 // Outputs: the wrench of the ground on the chassis and the load torque
 // r sum(F_x) on each side's wheels. on_box: no contact (all forces zero).
 #pragma once
@@ -54,16 +62,23 @@ class WheelContact : public Block {
   /// Wheel i's partial derivatives of z' and F in its slip s and deflection z.
   struct PatchPartials {
     Eigen::Matrix2d zdot_s, zdot_z, force_s, force_z;
+    Eigen::Vector2d zdot_n, force_n;  ///< in the normal load N_i
   };
   PatchPartials patch_partials(const Context& c, int i) const;
+  /// exp(-(|s| / v_sj)^delta) of axis j.
+  double stribeck(double speed, int j) const;
+  /// N_i with the lateral load transfer, and its partial derivatives in the twist.
+  double normal_load(const Context& c, int i) const;
+  Eigen::RowVector3d normal_load_partials(const Context& c, int i) const;
 
   std::string name_;
   Eigen::MatrixXd positions_;  ///< k x 2: x forward, y left, from the centre of mass
   Eigen::VectorXi sides_;      ///< k: index into wheel_speed
   Eigen::VectorXd normal_;     ///< k: normal load, N
   double radius_;
-  Eigen::Vector2d mu_k_, mu_s_, sigma0_, sigma1_, sigma2_;
-  double stribeck_velocity_, stribeck_exponent_, damping_velocity_;
+  Eigen::Vector2d mu_k_, mu_s_, sigma0_, sigma1_, sigma2_, stribeck_velocity_;
+  double stribeck_exponent_, damping_velocity_;
+  double transfer_ = 0.0;  ///< m h / sum_k y_k^2 of the lateral load transfer (0: none)
   bool on_box_;
   int sides_count_ = 0;
 };

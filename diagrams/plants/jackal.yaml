@@ -39,6 +39,9 @@ transmission_damping: 0.6    # N m s/rad [chosen]: damping ratio ~0.9 of the tor
 drivetrain_viscous: 0.02     # N m s/rad [chosen]: gearbox and bearing viscous losses
 drivetrain_coulomb: 0.4      # N m [chosen]: gearbox breakaway, ~1 % of the stall torque
 drivetrain_coulomb_speed: 0.05  # rad/s [chosen]: tanh smoothing; Jacobian tau_c/(J_1 w_c) ~ 460/s
+drivetrain_stribeck_peak: 0  # N m [chosen]: breakaway torque at rest above drivetrain_coulomb (Stribeck);
+                             #   0 = no peak, the gearbox friction as above (a fit may need one)
+drivetrain_stribeck_speed: 0.5  # rad/s [chosen]: speed over which a peak falls to drivetrain_coulomb
 
 # --- chassis ---------------------------------------------------------------
 mass: 18.431                 # kg [clearpath, urdf]: chassis 16.523 + 4 wheels 0.477
@@ -47,13 +50,18 @@ wheelbase: 0.262             # m [urdf]
 track: 0.37559               # m [urdf]
 wheel_radius: 0.098          # m [urdf, thesis]
 gravity: 9.81                # m/s^2; normal load per wheel = mass gravity / 4 = 45.2 N
+front_load_fraction: 0.5     # [chosen]: share of the weight on the front axle; 0.5 = the centre of mass
+                             #   at the geometric centre, equal static loads (not public; a fit sets it)
+com_height: 0.0              # m [chosen]: centre-of-mass height for the lateral load transfer in a turn;
+                             #   0 = none, equal loads in a turn too (not public; a fit sets it)
 
 # --- wheel-ground contact: LuGre bristles per wheel, [longitudinal, lateral] ---
 mu_kinetic: [0.5, 0.505]     # [urdf]: the Gazebo model's mu1 = mu2 = 0.5, lateral x 1.01 [thesis]: a pivot's
                              #   virtual width is b = 2 (c^2 + rho^2 a^2) / c (a, c: half wheelbase and
                              #   track, rho = lateral/longitudinal; docs/plant.md): 0.5621 m for rho = 1.01
 mu_static: [0.7, 0.707]      # [chosen]: static 1.4 x kinetic, a usual ratio for rubber; makes stick-slip
-stribeck_velocity: 0.02      # m/s [chosen]: slip speed of the static-to-kinetic drop
+stribeck_velocity: 0.02      # m/s [chosen]: slip speed of the static-to-kinetic drop (a number, or
+                             #   [longitudinal, lateral])
 stribeck_exponent: 2         # [chosen]: Gaussian Stribeck curve
 bristle_stiffness: [3.0e5, 3.0e5]  # N/m [chosen]: tread stiffness, 0.1 mm deflection at breakaway
 bristle_damping: [300, 300]  # N s/m [chosen]: damping ratio ~0.13 of the tread-chassis mode

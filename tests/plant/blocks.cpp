@@ -304,6 +304,18 @@ TEST_CASE("dc_motor, drivetrain and planar_chassis: their Jacobians match centra
   Vector drive_scale(8);
   drive_scale << 0.2, 0.2, 5, 5, 0.05, 0.05, 10, 10;  // w_1 about the Coulomb corner
   check_jacobian_at_random_points(drive, {2.0, 2.0}, drive_scale);
+  // With a Stribeck breakaway peak over w_s = 0.1 rad/s, w_1 across it.
+  Params peaked = params("drivetrain", {{"motor_inertia", num(0.02)},
+                                        {"wheel_inertia", num(0.005)},
+                                        {"stiffness", num(30)},
+                                        {"damping", num(0.3)},
+                                        {"viscous", num(0.02)},
+                                        {"coulomb", num(0.4)},
+                                        {"coulomb_speed", num(0.05)},
+                                        {"stribeck_peak", num(0.3)},
+                                        {"stribeck_speed", num(0.1)}});
+  BlockHarness peak(std::make_unique<Drivetrain>(peaked), {2, 2});
+  check_jacobian_at_random_points(peak, {2.0, 2.0}, drive_scale);
   BlockHarness chassis(std::make_unique<PlanarChassis>(
                            params("planar_chassis", {{"mass", num(10)}, {"yaw_inertia", num(0.5)}})),
                        {3});
@@ -323,4 +335,81 @@ TEST_CASE("wheel_contact: its Jacobian matches central differences, sticking and
   }
   BlockHarness suspended(std::make_unique<WheelContact>(contact_params(true)), {2, 3});
   check_jacobian_at_random_points(suspended, {1.0, 0.1}, Vector::Constant(4, 1e-4), 3);
+  // Per-axis Stribeck velocities and the lateral load transfer of a turn.
+  Params p = contact_params();
+  p.set("stribeck_velocity", vec({0.01, 0.03}));
+  p.set("com_height", num(0.3));
+  p.set("mass", num(8));
+  BlockHarness transfer(std::make_unique<WheelContact>(p), {2, 3});
+  check_jacobian_at_random_points(transfer, {1.0, 1.0}, Vector::Constant(4, 1e-4));
+  check_jacobian_at_random_points(transfer, {0.05, 0.5}, Vector::Constant(4, 1e-5));
+}
+
+TEST_CASE("drivetrain: a Stribeck peak adds the breakaway torque at rest and fades with speed",
+          "[plant][friction]") {
+  auto friction_at = [](double w1, double peak) {
+    Params p = params("drivetrain", {{"motor_inertia", num(1)},
+                                     {"wheel_inertia", num(1)},
+                                     {"stiffness", num(30)},
+                                     {"damping", num(0)},
+                                     {"viscous", num(0)},
+                                     {"coulomb", num(0.4)},
+                                     {"coulomb_speed", num(0.01)},
+                                     {"stribeck_peak", num(peak)},
+                                     {"stribeck_speed", num(0.5)}});
+    BlockHarness d(std::make_unique<Drivetrain>(p), {1, 1});
+    d.inputs[0] << 0.0;
+    d.inputs[1] << 0.0;
+    d.xc << w1, w1, 0.0, 0.0;
+    return -d.derivatives()[0];  // J_1 = 1, no shaft torque: w_1' = -friction
+  };
+  CHECK(friction_at(0.1, 0.0) == Approx(0.4 * std::tanh(10.0)));
+  CHECK(friction_at(0.1, 0.3) == Approx((0.4 + 0.3 * std::exp(-0.04)) * std::tanh(10.0)));
+  CHECK(friction_at(5.0, 0.3) == Approx(0.4).epsilon(1e-6));  // far above w_s: Coulomb
+  Params bad = params("drivetrain", {{"motor_inertia", num(1)},
+                                     {"wheel_inertia", num(1)},
+                                     {"stiffness", num(30)},
+                                     {"damping", num(0)},
+                                     {"viscous", num(0)},
+                                     {"coulomb", num(0.4)},
+                                     {"coulomb_speed", num(0.01)},
+                                     {"stribeck_peak", num(-0.1)}});
+  CHECK_THROWS_WITH(Drivetrain(bad), Contains("stribeck_peak") && Contains("negative"));
+}
+
+TEST_CASE("wheel_contact: in a left turn the load transfer presses the right wheels harder",
+          "[plant][friction]") {
+  // Both wheels slide (slips of 0.4-0.5 m/s, far above v_s: kinetic friction) while the
+  // body turns left: a_y = omega v_x = 2 m/s^2, N = 40 -+ m h a_y y / sum y^2.
+  Params p = contact_params();
+  p.set("com_height", num(0.3));
+  p.set("mass", num(8));
+  BlockHarness c(std::make_unique<WheelContact>(p), {2, 3});
+  const double v_x = 1.0, omega = 2.0, y = 0.2;  // wheel 0 left (y = 0.2), wheel 1 right
+  const double transfer = 8 * 0.3 * omega * v_x * y / (2 * y * y);
+  c.inputs[0] << v_x / 0.1, v_x / 0.1;  // rolling: no longitudinal slip but omega y
+  c.inputs[1] << v_x, 0.3 - omega * 0.1, omega;  // v_y + omega x_0 = 0.3 at x_0 = 0.1
+  // Bristles at their sliding steady state per wheel: F = -N M^2 s / |M s|.
+  for (int i = 0; i < 2; ++i) {
+    const double x = i == 0 ? 0.1 : -0.1, yi = i == 0 ? y : -y;
+    const Eigen::Vector2d s(v_x - omega * yi - v_x, 0.3 - omega * 0.1 + omega * x);
+    const Eigen::Vector2d mu(0.5, 0.6), sigma0(1e5, 2e5);
+    const double n = 40 - transfer * (yi > 0 ? 1 : -1);
+    const double ms = mu.cwiseProduct(s).norm();
+    for (int j = 0; j < 2; ++j) c.xc[2 * i + j] = n * mu[j] * mu[j] * s[j] / (sigma0[j] * ms);
+  }
+  // Steady exactly at the transferred loads (28 N left, 52 N right), not at the static 40 N.
+  CHECK(transfer == Approx(12.0));
+  const Vector& dz = c.derivatives();
+  for (int k = 0; k < 4; ++k) CHECK(dz[k] == Approx(0).margin(1e-9));
+  c.output();
+  // The wrench's F_y is the sum of -N mu_y^2 s_y / |M s|: the right wheel's share is 52/28 of
+  // what it would be at the left wheel's load.
+  double fy = 0;
+  for (int i = 0; i < 2; ++i) {
+    const double x = i == 0 ? 0.1 : -0.1, yi = i == 0 ? y : -y;
+    const Eigen::Vector2d s(-omega * yi, 0.3 - omega * 0.1 + omega * x), mu(0.5, 0.6);
+    fy -= (40 - transfer * (yi > 0 ? 1 : -1)) * mu[1] * mu[1] * s[1] / mu.cwiseProduct(s).norm();
+  }
+  CHECK(c.outputs[0][1] == Approx(fy));
 }
