@@ -23,7 +23,7 @@ option(AIDRIVE_FUZZ "Build the libFuzzer target tests/fuzz (clang++ only; its ow
 # CI sets this (scripts/setup.sh, scripts/test.sh): what a developer's build may skip
 # with a warning (ROS 1 missing, heap-allocation counting unavailable) is an error here,
 # so a lost dependency cannot make tests vanish while CI stays green.
-option(AIDRIVE_REQUIRE_ALL "Fail when ROS 1, Cyclone DDS, the Python package's dependencies or the tests' allocation counting is unavailable" OFF)
+option(AIDRIVE_REQUIRE_ALL "Fail when ROS 1, Cyclone DDS, Ceres (aidrive fit), the Python package's dependencies or the tests' allocation counting is unavailable" OFF)
 if(AIDRIVE_REQUIRE_ALL AND NOT AIDRIVE_WITH_ROS)
   message(FATAL_ERROR "aidrive: AIDRIVE_REQUIRE_ALL=ON needs AIDRIVE_WITH_ROS=ON")
 endif()
@@ -46,6 +46,15 @@ find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# aidrive fit (analysis/fit*.cpp): nonlinear least squares by Ceres (libceres-dev). Without it
+# a developer's build leaves the command out with a warning; CI requires it.
+find_package(Ceres QUIET)
+if(NOT Ceres_FOUND)
+  if(AIDRIVE_REQUIRE_ALL)
+    message(FATAL_ERROR "aidrive: AIDRIVE_REQUIRE_ALL=ON needs Ceres (libceres-dev) for aidrive fit")
+  endif()
+  message(WARNING "aidrive: Ceres not found (libceres-dev): aidrive fit is not built")
+endif()
 if(AIDRIVE_WITH_PYTHON)
   include(cmake/python.cmake)
 endif()

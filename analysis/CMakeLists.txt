@@ -4,3 +4,11 @@ add_library(aidrive_analysis metrics.cpp plot.cpp run_record.cpp stability.cpp s
 target_compile_options(aidrive_analysis PRIVATE ${AIDRIVE_WARNINGS})
 aidrive_precompile(aidrive_analysis)
 target_link_libraries(aidrive_analysis PUBLIC aidrive_engine aidrive_version PRIVATE yaml-cpp Threads::Threads)
+
+# aidrive fit: a diagram's parameters from recordings, by Ceres' nonlinear least squares.
+if(Ceres_FOUND)
+  add_library(aidrive_fit fit.cpp fit_data.cpp fit_model.cpp fit_report.cpp fit_spec.cpp)
+  target_compile_options(aidrive_fit PRIVATE ${AIDRIVE_WARNINGS})
+  target_link_libraries(aidrive_fit PUBLIC aidrive_analysis PRIVATE Ceres::ceres yaml-cpp
+                        Threads::Threads)
+endif()

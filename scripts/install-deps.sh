@@ -6,6 +6,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libsundials-dev libfmt-dev catch2 libyaml-cpp-dev libcli11-dev
   gnuplot-nox
+  libceres-dev  # aidrive fit: nonlinear least squares (analysis/fit*.cpp)
   clang libclang-rt-14-dev
   ros-core-dev libsensor-msgs-dev python3-genmsg python3-gencpp
   librosbag-storage-dev python3-rosbag

@@ -6,6 +6,7 @@
 #include "blocks/generic/gain.hpp"
 #include "blocks/generic/integrator.hpp"
 #include "blocks/generic/mux.hpp"
+#include "blocks/generic/samples.hpp"
 #include "blocks/generic/saturation.hpp"
 #include "blocks/generic/selector.hpp"
 #include "blocks/generic/sine.hpp"
@@ -30,6 +31,7 @@ void register_generic_blocks(Registry& registry) {
   add<Clock>(registry);
   add<Step>(registry);
   add<Sine>(registry);
+  add<Samples>(registry);
   // Math
   add<Gain>(registry);
   add<Sum>(registry);

@@ -17,6 +17,9 @@
 
 #include <unistd.h>
 
+#ifdef AIDRIVE_WITH_FIT
+#include "analysis/fit.hpp"
+#endif
 #include "analysis/plot.hpp"
 #include "analysis/run_record.hpp"
 #include "analysis/stability.hpp"
@@ -411,6 +414,37 @@ int cmd_study(const std::string& file, const std::vector<std::string>& sets,
   return 0;
 }
 
+#ifdef AIDRIVE_WITH_FIT
+// aidrive fit: the estimates, each recording's R^2 and where the outputs went.
+int cmd_fit(const std::string& file, const std::vector<std::string>& plugins, int jobs,
+            const std::string& out, bool no_figures) {
+  const FitSpec spec = load_fit(file);
+  Registry registry = make_registry(plugins, spec.diagram);
+  FitOptions opt;
+  opt.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.figures = !no_figures;
+  opt.out = out;
+  opt.progress = [](const std::string& line) { std::cout << line << std::endl; };
+  const FitResult r = run_fit(spec, registry, opt);
+  std::cout << fmt::format("fit '{}': {} iterations, cost {:.6g} -> {:.6g} ({})\n", spec.name,
+                           r.iterations, r.cost_start, r.cost, r.termination);
+  for (const auto& e : r.estimates)
+    std::cout << (e.identified ? fmt::format("  {} = {:.6g} +- {:.2g} (start {:.6g}){}\n", e.name,
+                                             e.value, e.sigma, e.start,
+                                             e.at_bound ? ", on a bound" : "")
+                               : fmt::format("  {} = {:.6g} NOT IDENTIFIED: {} (start {:.6g})\n",
+                                             e.name, e.value, e.note, e.start));
+  for (const auto& s : r.scores)
+    std::cout << fmt::format("  R^2 {:.4f}  {} {} against {}{}\n", s.r2, s.recording, s.signal,
+                             s.column, s.validation ? " (held out)" : "");
+  for (const auto& w : r.warnings) std::cout << "warning: " << w << "\n";
+  std::cout << fmt::format("report: {0}/fit.yaml\noverlay: {0}/overlay*.yaml\njournal: "
+                           "{0}/journal.csv\n",
+                           r.out);
+  return 0;
+}
+#endif
+
 int cmd_stability(const std::string& file, const std::vector<std::string>& sets,
                   const std::vector<std::string>& plugins, double at, bool json,
                   const std::string& figure, int max_modes, const std::string& threshold) {
@@ -548,6 +582,20 @@ int main(int argc, char** argv) {
   study->add_flag("--no-figures", no_figures, "skip the figures");
   study->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
 
+#ifdef AIDRIVE_WITH_FIT
+  auto* fit = app.add_subcommand(
+      "fit",
+      "Estimate a diagram's parameters from recordings (a fit file, docs/fitting.md): each "
+      "with its standard uncertainty, or NOT IDENTIFIED when the data do not determine it; "
+      "R^2 per signal on fitted and held-out recordings; writes fit.yaml, overlay.yaml, "
+      "journal.csv and a figure per recording");
+  fit->add_option("file", file, "fit file (YAML)")->required();
+  fit->add_option("-j,--jobs", jobs, "simulations in parallel (default: number of cores)");
+  fit->add_option("--out", out_dir, "output folder (default: the fit file's out, runs/<fit>)");
+  fit->add_flag("--no-figures", no_figures, "skip the figures");
+  fit->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
+#endif
+
   double at = std::numeric_limits<double>::quiet_NaN();
   bool json = false;
   std::string figure, threshold;
@@ -599,6 +647,9 @@ int main(int argc, char** argv) {
     if (*blocks) code = cmd_blocks(only, plugins);
     if (*plot) code = cmd_plot(logs, signals, labels, plot_x, out_dir, title);
     if (*study) code = cmd_study(file, sets, plugins, jobs, only_run, no_figures);
+#ifdef AIDRIVE_WITH_FIT
+    if (*fit) code = cmd_fit(file, plugins, jobs, out_dir, no_figures);
+#endif
     if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes, threshold);
   } catch (const InputError& e) {
     std::cerr << "aidrive: error: " << e.what() << "\n";

@@ -34,6 +34,7 @@ std::vector<Example> examples() {
       {"clock", {}, {}},
       {"step", {{"after", vec({1, 2, 3})}}, {}},
       {"sine", {{"amplitude", vec({1, 2})}}, {}},
+      {"samples", {{"times", vec({0, 1, 2})}, {"values", mat({{1, 2}, {3, 4}, {5, 7}})}}, {}},
       {"gain", {{"k", mat({{1, 2, 3}, {4, 5, 6}})}}, {}},
       {"gain", {{"k", vec({1, 2})}}, {}},
       {"gain", {{"k", num(3)}}, {4}},
@@ -80,7 +81,7 @@ bool documented(const std::vector<PortDoc>& docs, const std::string& port) {
 }  // namespace
 
 TEST_CASE("the generic library registers every block type, documented") {
-  const std::set<std::string> expected{"constant", "clock",      "step",       "sine", "gain",
+  const std::set<std::string> expected{"constant", "clock",      "step",       "sine", "samples", "gain",
                                        "sum",      "saturation", "selector",   "mux",  "integrator",
                                        "zoh",      "unit_delay", "state_space", "expression"};
   const auto types = generic().types();

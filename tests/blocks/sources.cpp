@@ -1,10 +1,11 @@
-// Unit tests of the source blocks: constant, clock, step, sine.
+// Unit tests of the source blocks: constant, clock, step, sine, samples.
 #include <cmath>
 #include <limits>
 #include <numbers>
 
 #include "blocks/generic/clock.hpp"
 #include "blocks/generic/constant.hpp"
+#include "blocks/generic/samples.hpp"
 #include "blocks/generic/sine.hpp"
 #include "blocks/generic/step.hpp"
 #include "tests/blocks/harness.hpp"
@@ -135,4 +136,44 @@ TEST_CASE("sine rejects vector parameters of different sizes") {
     Sine s(params("sine", {{"amplitude", vec({1, 2})}, {"bias", vec({0, 0, 0})}}));
   });
   CHECK_THAT(msg, Contains("'bias'") && Contains("size 3") && Contains("'amplitude'"));
+}
+
+TEST_CASE("samples interpolates linearly between its samples and holds the first and last") {
+  auto h = Harness::of<Samples>(params(
+      "samples", {{"times", vec({0, 1, 3})}, {"values", mat({{0, 10}, {2, 20}, {-2, 0}})}}));
+  CHECK(h.out_sizes() == std::vector<int>{2});
+  CHECK(h.output(-1.0) == v({0, 10}));
+  CHECK(h.output(0.5) == v({1, 15}));
+  CHECK(h.output(1.0) == v({2, 20}));
+  CHECK(h.output(2.5) == v({-1, 5}));
+  CHECK(h.output(9.0) == v({-2, 0}));
+  CHECK(h.block().next_event(0.5) == std::numeric_limits<double>::infinity());
+  // A list of numbers is one value per sample.
+  auto flat = Harness::of<Samples>(params("samples", {{"times", vec({0, 2})}, {"values", vec({4, 8})}}));
+  CHECK(flat.out_sizes() == std::vector<int>{1});
+  CHECK(flat.output(1.0)[0] == 6.0);
+}
+
+TEST_CASE("samples with hold: true holds the latest sample and stops the solver at each") {
+  auto h = Harness::of<Samples>(params("samples", {{"times", vec({0, 1, 3})},
+                                                   {"values", mat({{0}, {2}, {-2}})},
+                                                   {"hold", Value::boolean(true)}}));
+  CHECK(h.output(0.5)[0] == 0.0);
+  CHECK(h.output(std::nextafter(1.0, 0.0))[0] == 0.0);
+  CHECK(h.output(1.0)[0] == 2.0);
+  CHECK(h.output(2.9)[0] == 2.0);
+  CHECK(h.block().next_event(0.5) == 1.0);
+  CHECK(h.block().next_event(1.0) == 3.0);
+  CHECK(h.block().next_event(3.0) == std::numeric_limits<double>::infinity());
+}
+
+TEST_CASE("samples rejects times out of order and values of another length") {
+  CHECK_THAT(input_error([] {
+               Samples s(params("samples", {{"times", vec({0, 2, 1})}, {"values", vec({1, 2, 3})}}));
+             }),
+             Contains("ascending"));
+  CHECK_THAT(input_error([] {
+               Samples s(params("samples", {{"times", vec({0, 1, 2})}, {"values", mat({{1}, {2}})}}));
+             }),
+             Contains("3 rows"));
 }
