@@ -49,7 +49,7 @@ class FitModel {
   /// Run r at p: its log. Throws RuntimeError when the simulation fails.
   MemoryLog simulate(std::size_t r, const std::vector<double>& p) const;
   /// Run r's residuals at p into out[0, runs()[r].residuals); false when the run fails.
-  /// Each call is a line of the journal (`kind`: point, jacobian, final, validation).
+  /// Each call is a line of the journal (`kind`: point, jacobian or final).
   bool residuals(std::size_t r, const std::vector<double>& p, double* out,
                  const std::string& kind) const;
   /// Journal of every evaluation (CSV); none until opened.
