@@ -583,6 +583,9 @@ int main(int argc, char** argv) {
   study->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
 
 #ifdef AIDRIVE_WITH_FIT
+  int fit_jobs = 0;  // its own options: independent of the other subcommands'
+  bool fit_no_figures = false;
+  std::string fit_out;
   auto* fit = app.add_subcommand(
       "fit",
       "Estimate a diagram's parameters from recordings (a fit file, docs/fitting.md): each "
@@ -590,9 +593,9 @@ int main(int argc, char** argv) {
       "R^2 per signal on fitted and held-out recordings; writes fit.yaml, overlay.yaml, "
       "journal.csv and a figure per recording");
   fit->add_option("file", file, "fit file (YAML)")->required();
-  fit->add_option("-j,--jobs", jobs, "simulations in parallel (default: number of cores)");
-  fit->add_option("--out", out_dir, "output folder (default: the fit file's out, runs/<fit>)");
-  fit->add_flag("--no-figures", no_figures, "skip the figures");
+  fit->add_option("-j,--jobs", fit_jobs, "simulations in parallel (default: number of cores)");
+  fit->add_option("--out", fit_out, "output folder (default: the fit file's out, runs/<fit>)");
+  fit->add_flag("--no-figures", fit_no_figures, "skip the figures");
   fit->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
 #endif
 
@@ -648,7 +651,7 @@ int main(int argc, char** argv) {
     if (*plot) code = cmd_plot(logs, signals, labels, plot_x, out_dir, title);
     if (*study) code = cmd_study(file, sets, plugins, jobs, only_run, no_figures);
 #ifdef AIDRIVE_WITH_FIT
-    if (*fit) code = cmd_fit(file, plugins, jobs, out_dir, no_figures);
+    if (*fit) code = cmd_fit(file, plugins, fit_jobs, fit_out, fit_no_figures);
 #endif
     if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes, threshold);
   } catch (const InputError& e) {
