@@ -23,7 +23,7 @@ option(AIDRIVE_FUZZ "Build the libFuzzer target tests/fuzz (clang++ only; its ow
 # CI sets this (scripts/setup.sh, scripts/test.sh): what a developer's build may skip
 # with a warning (ROS 1 missing, heap-allocation counting unavailable) is an error here,
 # so a lost dependency cannot make tests vanish while CI stays green.
-option(AIDRIVE_REQUIRE_ALL "Fail when ROS 1, Cyclone DDS, the Python package's dependencies or the tests' allocation counting is unavailable" OFF)
+option(AIDRIVE_REQUIRE_ALL "Fail when ROS 1, Cyclone DDS, NLopt, the Python package's dependencies or the tests' allocation counting is unavailable" OFF)
 if(AIDRIVE_REQUIRE_ALL AND NOT AIDRIVE_WITH_ROS)
   message(FATAL_ERROR "aidrive: AIDRIVE_REQUIRE_ALL=ON needs AIDRIVE_WITH_ROS=ON")
 endif()
@@ -46,6 +46,19 @@ find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# NLopt (libnlopt-cxx-dev: nlopt.hpp over the C library's NLoptConfig.cmake): the optimiser
+# of `aidrive tune` (analysis/tune*.cpp); without it aidrive is built without `tune`.
+find_package(NLopt CONFIG)
+find_file(AIDRIVE_NLOPT_HPP nlopt.hpp)
+if(NOT NLopt_FOUND OR NOT TARGET NLopt::nlopt OR NOT AIDRIVE_NLOPT_HPP)
+  set(AIDRIVE_WITH_TUNE OFF)
+  if(AIDRIVE_REQUIRE_ALL)
+    message(FATAL_ERROR "aidrive: AIDRIVE_REQUIRE_ALL=ON needs NLopt with its C++ header (libnlopt-cxx-dev)")
+  endif()
+  message(WARNING "aidrive: NLopt (libnlopt-cxx-dev) not found: building without `aidrive tune`")
+else()
+  set(AIDRIVE_WITH_TUNE ON)
+endif()
 if(AIDRIVE_WITH_PYTHON)
   include(cmake/python.cmake)
 endif()

@@ -4,3 +4,14 @@ add_library(aidrive_analysis metrics.cpp plot.cpp run_record.cpp stability.cpp s
 target_compile_options(aidrive_analysis PRIVATE ${AIDRIVE_WARNINGS})
 aidrive_precompile(aidrive_analysis)
 target_link_libraries(aidrive_analysis PUBLIC aidrive_engine aidrive_version PRIVATE yaml-cpp Threads::Threads)
+
+# `aidrive tune`: studies driven by NLopt (docs/tuning-auto.md). Consumers see
+# AIDRIVE_WITH_TUNE when it is built.
+if(AIDRIVE_WITH_TUNE)
+  add_library(aidrive_tune tune_file.cpp tune_eval.cpp tune_journal.cpp tune_optimise.cpp
+              tune_report.cpp)
+  target_compile_options(aidrive_tune PRIVATE ${AIDRIVE_WARNINGS})
+  target_compile_definitions(aidrive_tune PUBLIC AIDRIVE_WITH_TUNE=1)
+  target_link_libraries(aidrive_tune PUBLIC aidrive_analysis PRIVATE NLopt::nlopt yaml-cpp
+                        Threads::Threads)
+endif()

@@ -36,6 +36,22 @@ double peak_abs(Series t, Series y, double t0, double t1) {
   return p;
 }
 
+double integral_error(Series t, Series y, Series r, double t0, double t1, Integral kind) {
+  auto integrand = [&](std::size_t k) {
+    const double e = y[k] - r[k];
+    switch (kind) {
+      case Integral::iae: return std::abs(e);
+      case Integral::ise: return e * e;
+      case Integral::itae: return (t[k] - t0) * std::abs(e);
+    }
+    return 0.0;
+  };
+  double sum = 0;
+  for (std::size_t k = first_at(t, t0); k + 1 < t.size() && t[k + 1] <= t1 + 1e-12; ++k)
+    sum += 0.5 * (integrand(k) + integrand(k + 1)) * (t[k + 1] - t[k]);
+  return sum;
+}
+
 std::optional<double> rise_time(Series t, Series y, double t_step, double target) {
   const std::size_t k0 = first_at(t, t_step);
   if (k0 >= t.size()) return std::nullopt;

@@ -25,6 +25,11 @@ std::optional<double> settling_time(Series t, Series y, double t_step, double ta
                                     double band = 0.02);
 /// Largest excursion beyond target after t_step, in % of the step size (0 if none).
 double overshoot_percent(Series t, Series y, double t_step, double target);
+/// Integral criteria of the error e = y - r over t in [t0, t1] (trapezoidal rule):
+/// IAE = integral |e| dt, ISE = integral e^2 dt, ITAE = integral (t - t0) |e| dt.
+/// `r` holds the reference per sample (the same length as t).
+enum class Integral { iae, ise, itae };
+double integral_error(Series t, Series y, Series r, double t0, double t1, Integral kind);
 /// True when every value is finite and |y| never exceeds `bound`.
 bool bounded(Series y, double bound);
 

@@ -18,6 +18,7 @@
 #include "analysis/plot.hpp"
 #include "analysis/stability.hpp"
 #include "analysis/run_record.hpp"
+#include "analysis/yaml_fields.hpp"
 #include "engine/errors.hpp"
 #include "engine/suggest.hpp"
 
@@ -25,7 +26,8 @@ namespace aidrive {
 
 namespace fs = std::filesystem;
 
-namespace {
+// The checked readers of study and tune files (analysis/yaml_fields.hpp).
+namespace yaml_fields {
 
 std::string at(const YAML::Node& n, const std::string& file) {
   const YAML::Mark m = n.Mark();
@@ -111,14 +113,56 @@ std::vector<ComparePanel> panels(const YAML::Node& n, const std::string& file) {
   return out;
 }
 
+}  // namespace yaml_fields
+
+using namespace yaml_fields;
+
+namespace {
+
 const std::set<std::string>& metric_kinds() {
-  static const std::set<std::string> k = {"rise_time",  "settling_time", "overshoot", "mean",
-                                          "mean_error", "rms",           "peak",      "stable",
-                                          "growth_rate"};
+  static const std::set<std::string> k = {"rise_time", "settling_time", "overshoot", "mean",
+                                          "mean_error", "rms", "peak", "stable", "growth_rate",
+                                          "iae", "ise", "itae"};
   return k;
 }
 
 }  // namespace
+
+MetricSpec parse_metric(const YAML::Node& m, const std::string& file) {
+  MetricSpec spec;
+  spec.where = at(m, file);
+  check_keys(m, file, "metric",
+             {"name", "kind", "signal", "target", "from", "band", "bound", "window", "at"});
+  spec.name = text(m["name"], file, "metric name");
+  spec.kind = text(m["kind"], file, "metric kind");
+  if (!metric_kinds().count(spec.kind))
+    throw InputError(fmt::format("unknown metric kind '{}'; expected one of {}", spec.kind,
+                                 fmt::join(metric_kinds(), ", ")),
+                     at(m["kind"], file));
+  if (m["at"]) spec.at = number(m["at"], file, "metric at");
+  if (spec.kind == "growth_rate") return spec;  // no signal: the whole diagram, linearised
+  if (spec.kind != "stable" || m["signal"]) {  // stable: optional, default every column
+    const YAML::Node sig = m["signal"];
+    if (sig && sig.IsSequence() && sig.size() > 0) {
+      spec.signal = text(sig[0], file, "metric signal");
+      for (std::size_t k = 1; k < sig.size(); ++k)
+        spec.alternatives.push_back(text(sig[k], file, "metric signal"));
+    } else {
+      spec.signal = text(sig, file, "metric signal (a signal or a list of alternatives)");
+    }
+  }
+  if (m["target"]) spec.target = text(m["target"], file, "metric target");
+  if (m["from"]) spec.from = number(m["from"], file, "metric from");
+  if (m["band"]) spec.band = number(m["band"], file, "metric band");
+  if (m["bound"]) spec.bound = number(m["bound"], file, "metric bound");
+  if (YAML::Node w = m["window"]) {
+    if (!w.IsSequence() || w.size() != 2)
+      throw InputError("window must be [from, to]", at(w, file));
+    spec.window_from = number(w[0], file, "window start");
+    spec.window_to = number(w[1], file, "window end");
+  }
+  return spec;
+}
 
 Study load_study(const std::string& path) {
   YAML::Node root;
@@ -179,47 +223,33 @@ Study load_study(const std::string& path) {
   }
   if (YAML::Node ms = root["metrics"]) {
     if (!ms.IsSequence()) throw InputError("'metrics' must be a list", at(ms, path));
-    for (const auto& m : ms) {
-      MetricSpec spec;
-      spec.where = at(m, path);
-      check_keys(m, path, "metric",
-                 {"name", "kind", "signal", "target", "from", "band", "bound", "window", "at"});
-      spec.name = text(m["name"], path, "metric name");
-      spec.kind = text(m["kind"], path, "metric kind");
-      if (!metric_kinds().count(spec.kind))
-        throw InputError(fmt::format("unknown metric kind '{}'; expected one of {}", spec.kind,
-                                     fmt::join(metric_kinds(), ", ")),
-                         at(m["kind"], path));
-      if (m["at"]) spec.at = number(m["at"], path, "metric at");
-      if (spec.kind == "growth_rate") {  // no signal: the whole diagram, linearised
-        s.metrics.push_back(std::move(spec));
-        continue;
-      }
-      if (spec.kind != "stable" || m["signal"]) {  // stable: optional, default every column
-        const YAML::Node sig = m["signal"];
-        if (sig && sig.IsSequence() && sig.size() > 0) {
-          spec.signal = text(sig[0], path, "metric signal");
-          for (std::size_t k = 1; k < sig.size(); ++k)
-            spec.alternatives.push_back(text(sig[k], path, "metric signal"));
-        } else {
-          spec.signal = text(sig, path, "metric signal (a signal or a list of alternatives)");
-        }
-      }
-      if (m["target"]) spec.target = text(m["target"], path, "metric target");
-      if (m["from"]) spec.from = number(m["from"], path, "metric from");
-      if (m["band"]) spec.band = number(m["band"], path, "metric band");
-      if (m["bound"]) spec.bound = number(m["bound"], path, "metric bound");
-      if (YAML::Node w = m["window"]) {
-        if (!w.IsSequence() || w.size() != 2)
-          throw InputError("window must be [from, to]", at(w, path));
-        spec.window_from = number(w[0], path, "window start");
-        spec.window_to = number(w[1], path, "window end");
-      }
-      s.metrics.push_back(std::move(spec));
-    }
+    for (const auto& m : ms) s.metrics.push_back(parse_metric(m, path));
   }
   return s;
 }
+
+namespace {
+
+// IAE, ISE or ITAE of y - target from `from` to the window's end (default the log's end);
+// a signal target is followed sample by sample (e.g. the command), not averaged.
+template <class ValueOf>
+double integral_criterion(const MetricSpec& m, const MemoryLog& log, const std::vector<double>& y,
+                          const ValueOf& value_of) {
+  const auto& t = log.t();
+  const double t1 = m.window_to >= 0 ? m.window_to : t.back();
+  const auto kind = m.kind == "iae"   ? metrics::Integral::iae
+                    : m.kind == "ise" ? metrics::Integral::ise
+                                      : metrics::Integral::itae;
+  std::vector<double> reference;
+  try {
+    reference = log.column(m.target);
+  } catch (const std::out_of_range&) {
+    reference.assign(t.size(), value_of(m.target));
+  }
+  return metrics::integral_error(t, y, reference, m.from, t1, kind);
+}
+
+}  // namespace
 
 std::optional<double> compute_metric(const MetricSpec& m, const MemoryLog& log, bool run_ok) {
   const auto& t = log.t();
@@ -280,6 +310,8 @@ std::optional<double> compute_metric(const MetricSpec& m, const MemoryLog& log, 
     v = metrics::rms_deviation(t, *y, w0, w1);
   else if (m.kind == "peak")
     v = metrics::peak_abs(t, *y, w0, w1);
+  else if (m.kind == "iae" || m.kind == "ise" || m.kind == "itae")
+    v = integral_criterion(m, log, *y, value_of);
   if (v && !std::isfinite(*v)) return std::nullopt;
   return v;
 }

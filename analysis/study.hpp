@@ -15,6 +15,10 @@
 #include "engine/loader.hpp"
 #include "engine/registry.hpp"
 
+namespace YAML {
+class Node;
+}
+
 namespace aidrive {
 
 struct MetricSpec {
@@ -22,6 +26,7 @@ struct MetricSpec {
   std::string
       kind;  ///< rise_time | settling_time | overshoot | mean | mean_error | rms | peak | stable
             ///< | growth_rate (the largest of aidrive stability at `at`, 1/s)
+            ///< | iae | ise | itae (of signal - target from `from`; a signal target per sample)
   std::string signal;  ///< "block.port[i]"
   /// Further signals tried in order when `signal` is not logged (a list in the file),
   /// so one column can compare diagrams whose blocks are named differently.
@@ -71,6 +76,8 @@ struct StudyOptions {
   std::function<void(const std::string&)> progress;  ///< one line per finished run
 };
 
+/// One entry of a `metrics:` list (the study's and the tune file's), checked key by key.
+MetricSpec parse_metric(const YAML::Node& entry, const std::string& file);
 /// Reads a study file; paths inside are relative to the current directory.
 Study load_study(const std::string& path);
 /// Runs it; writes logs, figures (if options.figures: each run's own unless its

@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libsundials-dev libfmt-dev catch2 libyaml-cpp-dev libcli11-dev
+  libnlopt-cxx-dev  # `aidrive tune`: NLopt (C library and its C++ header)
   gnuplot-nox
   clang libclang-rt-14-dev
   ros-core-dev libsensor-msgs-dev python3-genmsg python3-gencpp

@@ -1,5 +1,6 @@
 // aidrive: run, check and plot block diagrams; list the block types.
-// Exit codes: 0 ok, 1 runtime error, 2 bad input, 130 interrupted (log kept).
+// Exit codes: 0 ok, 1 runtime error, 2 bad input, 130 interrupted (log kept);
+// `tune` also 3 (the best point found violates a constraint).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -21,6 +22,9 @@
 #include "analysis/run_record.hpp"
 #include "analysis/stability.hpp"
 #include "analysis/study.hpp"
+#ifdef AIDRIVE_WITH_TUNE
+#include "analysis/tune.hpp"
+#endif
 #include "blocks/ai/register.hpp"
 #include "blocks/generic/register.hpp"
 #include "engine/csv_log.hpp"
@@ -443,6 +447,65 @@ int cmd_stability(const std::string& file, const std::vector<std::string>& sets,
   return 0;
 }
 
+#ifdef AIDRIVE_WITH_TUNE
+// Exit 0 when the result meets every constraint, 3 when the best point found violates
+// one (the report names it), 130 when interrupted (journal kept: --resume continues).
+int cmd_tune(const std::string& file, const std::vector<std::string>& sets,
+             const std::vector<std::string>& plugins, int jobs, bool resume, double budget_scale,
+             bool no_figures) {
+  TuneSpec spec = load_tune(file);
+  Registry registry = make_registry(plugins, "");
+  std::set<std::string> diagrams;
+  for (const auto& s : spec.scenarios)
+    if (diagrams.insert(s.diagram).second)
+      for (const auto& ref : diagram_plugins(s.diagram)) load_plugin(ref, registry);
+  TuneOptions opt;
+  opt.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.resume = resume;
+  if (!(budget_scale > 0)) throw InputError("--budget-scale must be positive");
+  opt.budget_scale = budget_scale;
+  opt.overrides = parse_overrides(sets);
+  resolve_starts(spec, registry, opt.overrides);
+  opt.stop = &g_stop;
+  const bool terminal = isatty(STDOUT_FILENO);
+  opt.progress = [terminal](const std::string& line) {
+    if (terminal)
+      std::cout << "\r" << line << "\033[K" << std::flush;
+    else
+      std::cout << line << "\n";
+  };
+  opt.message = [terminal](const std::string& line) {
+    std::cout << (terminal ? "\r\033[K" : "") << line << std::endl;
+  };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const auto t0 = std::chrono::steady_clock::now();
+  const TuneResult r = run_tune(spec, registry, opt);
+  if (terminal) std::cout << "\n";
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << fmt::format("tune '{}': {} evaluations simulated in {:.1f} s; journal: {}\n",
+                           spec.name, r.simulated, wall, journal_path(spec));
+  if (r.interrupted) {
+    std::cerr << "aidrive: interrupted; the journal is complete up to the last evaluation: "
+                 "`aidrive tune " << file << " --resume` continues\n";
+    return 130;
+  }
+  const std::string report = write_tune_outputs(spec, r, registry, opt, !no_figures);
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i)
+    std::cout << fmt::format("  {} = {:.6g} (start {:.6g})\n", spec.parameters[i].path, r.best[i],
+                             r.start[i]);
+  std::cout << fmt::format("overlay: {}/tuned.yaml\nreport: {}\n", spec.out_dir, report);
+  if (!r.feasible) {
+    std::cerr << fmt::format("aidrive: infeasible: the best point found violates {}; see {}\n",
+                             r.binding, report);
+    return 3;
+  }
+  return 0;
+}
+#endif
+
 /// The exit code, honouring a block's request to skip static teardown
 /// (engine/process_exit.hpp): the log is closed by now (cmd_run's scope).
 int end_program(int code) {
@@ -467,7 +530,8 @@ std::string solvers_help() {
 int main(int argc, char** argv) {
   CLI::App app{
       "aidrive: block diagrams for active inference controllers, run headless or on "
-      "the robot.\nExit codes: 0 ok, 1 runtime error, 2 bad input, 130 interrupted."};
+      "the robot.\nExit codes: 0 ok, 1 runtime error, 2 bad input, 130 interrupted "
+      "(tune: 3 infeasible)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", version_line(), "print the version and the git commit it was built from");
   for (int i = 0; i < argc; ++i) g_command += (i ? " " : "") + std::string(argv[i]);
@@ -579,6 +643,33 @@ int main(int argc, char** argv) {
                         "prints the bracket and every value tried with its growth rate");
   stability->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
 
+#ifdef AIDRIVE_WITH_TUNE
+  bool resume = false;
+  double budget_scale = 1;
+  auto* tune = app.add_subcommand(
+      "tune",
+      "Tune diagram parameters to a specification (docs/tuning-auto.md): stage by stage, "
+      "NLopt (a seeded global phase, then a local one) minimises a weighted sum of study "
+      "metrics over scenarios, constraints as a penalty. Writes OUT/journal.csv as it goes, "
+      "OUT/tuned.yaml, OUT/REPORT.md with the convergence and before/after figures, and the "
+      "validation of start and tuned values on every scenario. Exit 0 when every constraint "
+      "holds at the result, 3 when the best point found violates one (the report names it), "
+      "1 runtime error, 2 bad input, 130 interrupted (--resume continues)");
+  tune->add_option("file", file, "tune file (YAML)")->required();
+  tune->add_option("--set", sets, "override applied to every scenario, as for run")->take_all();
+  tune->add_option("-j,--jobs", jobs,
+                   "runs of one evaluation (its scenarios and seeds) in parallel (default: "
+                   "number of cores); evaluations themselves run one after another");
+  tune->add_flag("--resume", resume,
+                 "continue from OUT/journal.csv: journaled evaluations are replayed (same "
+                 "parameters, same result, no simulation), the rest is simulated");
+  tune->add_option("--budget-scale", budget_scale,
+                   "multiply every stage's budget (evaluations and seconds) by this")
+      ->check(CLI::PositiveNumber);
+  tune->add_flag("--no-figures", no_figures, "skip the figures");
+  tune->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -600,6 +691,9 @@ int main(int argc, char** argv) {
     if (*plot) code = cmd_plot(logs, signals, labels, plot_x, out_dir, title);
     if (*study) code = cmd_study(file, sets, plugins, jobs, only_run, no_figures);
     if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes, threshold);
+#ifdef AIDRIVE_WITH_TUNE
+    if (*tune) code = cmd_tune(file, sets, plugins, jobs, resume, budget_scale, no_figures);
+#endif
   } catch (const InputError& e) {
     std::cerr << "aidrive: error: " << e.what() << "\n";
     code = 2;

@@ -284,3 +284,18 @@ TEST_CASE("a study table quotes groups and metric names holding commas or quotes
   CHECK(rows[1][1] == "the 8 experiments, noise \"as on the robot\"");
   CHECK(rows[1][5] == "1");
 }
+
+TEST_CASE("IAE, ISE and ITAE integrate the error from the step time", "[analysis][metrics]") {
+  std::vector<double> t, y, r;
+  for (int k = 0; k <= 3000; ++k) {
+    t.push_back(k * 0.001);             // 0 .. 3 s
+    y.push_back(t.back() < 1 ? 0 : 1 - (t.back() - 1));  // error 1 - (t - 1) after t = 1
+    r.push_back(t.back() < 1 ? 5 : 1);  // before the step time: not counted
+  }
+  using aidrive::metrics::Integral;
+  // e = -(t - 1) on [1, 3]: |e| integrates to 2, e^2 to 8/3, (t - 1)|e| to 8/3.
+  CHECK(aidrive::metrics::integral_error(t, y, r, 1, 3, Integral::iae) == Approx(2).epsilon(1e-4));
+  CHECK(aidrive::metrics::integral_error(t, y, r, 1, 3, Integral::ise) == Approx(8.0 / 3).epsilon(1e-4));
+  CHECK(aidrive::metrics::integral_error(t, y, r, 1, 3, Integral::itae) == Approx(8.0 / 3).epsilon(1e-4));
+  CHECK(aidrive::metrics::integral_error(t, y, r, 1, 2, Integral::iae) == Approx(0.5).epsilon(1e-4));
+}

@@ -1,0 +1,272 @@
+// One evaluation of `aidrive tune`: the stage's scenarios run as a study with the
+// candidate's values, then the objective and the constraints from its metrics.
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "analysis/tune.hpp"
+#include "engine/errors.hpp"
+
+namespace aidrive {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The value node of a parameter in a resolved diagram (undefined when not set).
+YAML::Node value_node(const YAML::Node& root, const TuneParameter& p) {
+  if (p.block == "params") return root["params"] ? root["params"][p.name] : YAML::Node();
+  const YAML::Node blocks = root["blocks"];
+  if (!blocks || !blocks[p.block]) return YAML::Node();
+  return blocks[p.block][p.name];
+}
+
+// A number, or a `$name` of the diagram's params: section.
+std::optional<double> numeric(const YAML::Node& root, const YAML::Node& n) {
+  if (!n || !n.IsScalar()) return std::nullopt;
+  std::string s = n.Scalar();
+  if (!s.empty() && s[0] == '$' && root["params"] && root["params"][s.substr(1)])
+    return numeric(root, root["params"][s.substr(1)]);
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  }
+}
+
+std::string number_text(double v) { return fmt::format("{:.17g}", v); }
+
+std::vector<std::size_t> stage_metrics(const TuneSpec& spec, const TuneStage& st) {
+  std::set<std::string> used;
+  for (const auto& t : st.objective) used.insert(t.metric);
+  for (const auto& c : st.constraints) used.insert(c.metric);
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < spec.metrics.size(); ++i)
+    if (used.count(spec.metrics[i].name)) out.push_back(i);
+  return out;
+}
+
+// The scenario's overrides, the command line's, noise off and the seed.
+std::vector<Override> scenario_overrides(const TuneScenario& sc, const TuneOptions& opt,
+                                         const LoadedDiagram& base, const long* seed) {
+  std::vector<Override> o = sc.overrides;
+  o.insert(o.end(), opt.overrides.begin(), opt.overrides.end());
+  if (!sc.noise)
+    for (const auto& p : base.noise_params) o.push_back({p, "0"});
+  if (seed)
+    for (const auto& s : base.seeds) o.push_back({s.first, std::to_string(*seed)});
+  return o;
+}
+
+const std::vector<std::string>& scenarios_of(const std::vector<std::string>& named,
+                                             const std::vector<std::string>& stage) {
+  return named.empty() ? stage : named;
+}
+
+// Fills e.objective, constraints, violations and penalised from the per-scenario metrics.
+void score(const TuneSpec& spec, const TuneStage& st, const std::vector<std::string>& names,
+           const std::map<std::string, std::optional<double>>& values, Evaluation& e) {
+  auto value = [&](const std::string& scen, const std::string& metric) -> double {
+    const auto it = values.find(scen + ":" + metric);
+    if (it == values.end() || !it->second)
+      throw RuntimeError(fmt::format("metric '{}' is undefined on scenario '{}'", metric, scen));
+    return *it->second;
+  };
+  double objective = 0, violation = 0;
+  for (const auto& t : st.objective)
+    for (const auto& scen : scenarios_of(t.scenarios, names)) {
+      const auto sc = std::find_if(spec.scenarios.begin(), spec.scenarios.end(),
+                                   [&](const auto& s) { return s.name == scen; });
+      objective += t.weight * sc->weight * value(scen, t.metric);
+    }
+  for (const auto& c : st.constraints)
+    for (const auto& scen : scenarios_of(c.scenarios, names)) {
+      const double v = value(scen, c.metric);
+      for (bool upper : {false, true}) {
+        const std::optional<double>& bound = upper ? c.max : c.min;
+        if (!bound) continue;
+        const std::string label = constraint_label(c, scen, upper);
+        const double scale = c.scale > 0 ? c.scale : *bound != 0 ? std::abs(*bound) : 1.0;
+        const double excess = std::max(0.0, upper ? v - *bound : *bound - v) / scale;
+        e.constraints[label] = v;
+        if (excess > 0) e.violations[label] = excess;
+        violation += excess;
+      }
+    }
+  e.objective = objective;
+  e.penalised = objective + spec.penalty * violation;
+  e.status = violation > 0 ? "infeasible" : "ok";
+}
+
+}  // namespace
+
+std::string constraint_label(const TuneConstraint& c, const std::string& scenario, bool upper) {
+  return fmt::format("{}@{}{}{}", c.metric, scenario, upper ? "<=" : ">=",
+                     upper ? *c.max : *c.min);
+}
+
+void resolve_starts(TuneSpec& spec, const Registry& registry, const std::vector<Override>& extra) {
+  const TuneScenario& first = spec.scenarios.front();
+  std::vector<Override> o = first.overrides;
+  o.insert(o.end(), extra.begin(), extra.end());
+  LoadedDiagram d;
+  try {
+    d = load_diagram_file(first.diagram, registry, o);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("scenario '{}': {}", first.name, e.what()), first.where);
+  }
+  const YAML::Node root = YAML::Load(d.resolved);
+  for (auto& p : spec.parameters) {
+    YAML::Node n = value_node(root, p);
+    if (p.element >= 0 && n) {
+      if (!n.IsSequence() || static_cast<int>(n.size()) <= p.element)
+        throw InputError(fmt::format("parameter '{}': '{}.{}' of diagram '{}' is not a list "
+                                     "with an element {}",
+                                     p.path, p.block, p.name, first.diagram, p.element),
+                         p.where);
+      n = n[p.element];
+    } else if (p.element >= 0) {
+      throw InputError(fmt::format("parameter '{}': diagram '{}' does not set '{}.{}', so its "
+                                   "elements cannot be tuned one by one",
+                                   p.path, first.diagram, p.block, p.name),
+                       p.where);
+    }
+    if (p.start_given) continue;
+    const std::optional<double> v = numeric(root, n);
+    if (!v)
+      throw InputError(fmt::format("parameter '{}': diagram '{}' gives no number for it (a "
+                                   "default or an expression); give its start",
+                                   p.path, first.diagram),
+                       p.where);
+    // A start outside the bounds is clamped onto them (the report shows both).
+    p.start = std::clamp(*v, p.min, p.max);
+  }
+}
+
+std::vector<Override> parameter_overrides(const TuneSpec& spec, const std::vector<double>& values,
+                                          const LoadedDiagram& diagram) {
+  std::vector<Override> out;
+  std::map<std::string, YAML::Node> lists;  // "block.param" -> the list being edited
+  std::vector<std::string> order;
+  const YAML::Node root = YAML::Load(diagram.resolved);
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
+    const TuneParameter& p = spec.parameters[i];
+    const std::string key = p.block + "." + p.name;
+    if (p.element < 0) {
+      out.push_back({key, number_text(values[i])});
+      continue;
+    }
+    if (!lists.count(key)) {
+      const YAML::Node n = value_node(root, p);
+      if (!n || !n.IsSequence() || static_cast<int>(n.size()) <= p.element)
+        throw InputError(fmt::format("parameter '{}': diagram '{}' has no list '{}' with an "
+                                     "element {}",
+                                     p.path, diagram.path, key, p.element),
+                         p.where);
+      lists[key] = YAML::Clone(n);
+      order.push_back(key);
+    }
+    lists[key][p.element] = number_text(values[i]);
+  }
+  for (const auto& key : order) {
+    YAML::Emitter em;
+    em << YAML::Flow << lists[key];
+    out.push_back({key, em.c_str()});
+  }
+  return out;
+}
+
+Evaluation evaluate(const TuneSpec& spec, int stage, const std::vector<double>& values,
+                    const Registry& registry, const TuneOptions& opt,
+                    const std::string& logs_dir) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const TuneStage& st = spec.stages[static_cast<std::size_t>(stage)];
+  Evaluation e;
+  e.stage = stage;
+  e.values = values;
+  Study study;
+  study.name = spec.name;
+  study.path = spec.path;
+  study.logs_dir = logs_dir;
+  study.report = logs_dir + "/RESULTS.md";
+  study.csv = logs_dir + "/RESULTS.csv";
+  study.figures_dir = logs_dir + "/figures";
+  for (std::size_t i : stage_metrics(spec, st)) study.metrics.push_back(spec.metrics[i]);
+  std::vector<std::string> names;  // the stage's scenarios
+  std::vector<std::string> scenario_of_run;
+  std::map<std::string, std::optional<double>> values_of;  // "scenario:metric"
+  try {
+    for (std::size_t si : st.scenarios) {
+      const TuneScenario& sc = spec.scenarios[si];
+      names.push_back(sc.name);
+      std::vector<Override> base_o = sc.overrides;
+      base_o.insert(base_o.end(), opt.overrides.begin(), opt.overrides.end());
+      const LoadedDiagram base = load_diagram_file(sc.diagram, registry, base_o);
+      const std::vector<Override> params = parameter_overrides(spec, values, base);
+      const std::vector<long> seeds = sc.seeds.empty() ? std::vector<long>{-1} : sc.seeds;
+      for (long seed : seeds) {
+        RunSpec r;
+        r.name = sc.seeds.empty() ? sc.name : fmt::format("{}-seed{}", sc.name, seed);
+        r.diagram = sc.diagram;
+        r.figure = false;
+        r.where = sc.where;
+        r.overrides = scenario_overrides(sc, opt, base, sc.seeds.empty() ? nullptr : &seed);
+        r.overrides.insert(r.overrides.end(), params.begin(), params.end());
+        study.runs.push_back(std::move(r));
+        scenario_of_run.push_back(sc.name);
+      }
+    }
+    StudyOptions so;
+    so.jobs = opt.jobs;
+    so.figures = false;
+    const std::vector<RunOutcome> out = run_study(study, registry, so);
+    std::error_code ec;
+    fs::remove_all(logs_dir, ec);
+    // Per scenario: the mean of a metric over its seeds; a failed run fails the evaluation.
+    std::map<std::string, std::vector<double>> samples;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (!out[i].ok)
+        throw RuntimeError(fmt::format("run '{}' {}: {}", out[i].name,
+                                       out[i].unstable ? "diverged" : "stopped", out[i].error));
+      for (const auto& [metric, v] : out[i].values) {
+        const std::string key = scenario_of_run[i] + ":" + metric;
+        if (!v) {
+          values_of[key] = std::nullopt;
+          continue;
+        }
+        samples[key].push_back(*v);
+      }
+    }
+    for (auto& [key, list] : samples) {
+      if (values_of.count(key)) continue;  // undefined on one of the seeds
+      double sum = 0;
+      for (double v : list) sum += v;
+      values_of[key] = sum / static_cast<double>(list.size());
+    }
+    for (const auto& [key, v] : values_of)
+      if (v) e.metrics[key] = *v;
+    score(spec, st, names, values_of, e);
+  } catch (const InputError& err) {
+    e.status = "failed";
+    e.error = err.what();
+    e.input_error = true;
+  } catch (const std::exception& err) {
+    e.status = "failed";
+    e.error = err.what();
+  }
+  if (e.status == "failed") {
+    e.objective = std::numeric_limits<double>::quiet_NaN();
+    e.penalised = spec.failed;
+    std::error_code ec;
+    fs::remove_all(logs_dir, ec);
+  }
+  e.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return e;
+}
+
+}  // namespace aidrive
