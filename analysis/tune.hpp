@@ -83,7 +83,9 @@ struct TuneStage {
 
 struct TuneSpec {
   std::string name, title, path;
-  std::string out_dir;  ///< journal, overlay, report, figures, validation logs
+  std::string out_dir;      ///< journal, overlay, validation logs
+  std::string report;       ///< the Markdown report (default OUT/REPORT.md)
+  std::string figures_dir;  ///< convergence and before/after figures (default OUT/figures)
   std::vector<TuneParameter> parameters;
   std::vector<TuneScenario> scenarios;
   std::vector<MetricSpec> metrics;
@@ -187,7 +189,7 @@ TuneResult run_tune(const TuneSpec& spec, const Registry& registry, const TuneOp
 
 /// The outputs: <out>/tuned.yaml (the tuned values as a `set:` list), the validation
 /// (start and tuned values on every scenario), the convergence and before/after figures
-/// and <out>/REPORT.md. Returns the report's path.
+/// and the report (spec.report). Returns the report's path.
 std::string write_tune_outputs(const TuneSpec& spec, const TuneResult& result,
                                const Registry& registry, const TuneOptions& options,
                                bool figures);

@@ -280,13 +280,16 @@ TuneSpec load_tune(const std::string& path) {
   const YAML::Node root = read_yaml(path);
   if (!root.IsMap()) throw InputError("a tune file must be a mapping", path);
   check_keys(root, path, "tune",
-             {"tune", "title", "out", "seed", "optimiser", "penalty", "defaults", "parameters",
+             {"tune", "title", "out", "report", "figures", "seed", "optimiser", "penalty", "defaults", "parameters",
               "scenarios", "metrics", "objective", "constraints", "budget", "stages", "compare"});
   TuneSpec spec;
   spec.path = path;
   spec.name = root["tune"] ? text(root["tune"], path, "tune") : fs::path(path).stem().string();
   spec.title = root["title"] ? text(root["title"], path, "title") : spec.name;
   spec.out_dir = root["out"] ? text(root["out"], path, "out") : "runs/tune/" + spec.name;
+  spec.report = root["report"] ? text(root["report"], path, "report") : spec.out_dir + "/REPORT.md";
+  spec.figures_dir =
+      root["figures"] ? text(root["figures"], path, "figures") : spec.out_dir + "/figures";
   if (YAML::Node s = root["seed"]) spec.seed = static_cast<unsigned>(number(s, path, "seed"));
   if (YAML::Node o = root["optimiser"]) optimiser(o, path, spec);
   if (YAML::Node p = root["penalty"]) {

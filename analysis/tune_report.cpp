@@ -61,6 +61,18 @@ void write_overlay(const TuneSpec& spec, const TuneResult& r, const std::vector<
   if (!f) throw RuntimeError(fmt::format("cannot write '{}'", path));
 }
 
+std::string group_slug(const std::string& text) {
+  std::string slug;
+  for (char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      slug += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!slug.empty() && slug.back() != '-')
+      slug += '-';
+  }
+  while (!slug.empty() && slug.back() == '-') slug.pop_back();
+  return slug;
+}
+
 // t = evaluation number over all stages; the stage's best so far.
 std::string write_convergence(const TuneSpec& spec, const TuneResult& r, bool figures,
                               std::string& warning) {
@@ -76,7 +88,8 @@ std::string write_convergence(const TuneSpec& spec, const TuneResult& r, bool fi
     }
   f.close();
   if (!figures || n == 0) return "";
-  const std::string png = spec.out_dir + "/convergence.png";
+  fs::create_directories(spec.figures_dir);
+  const std::string png = spec.figures_dir + "/" + group_slug(spec.name + "-convergence") + ".png";
   PlotPanel panel{"best penalised objective so far against evaluations (stages one after another)",
                   {"tune.best_objective[0]"}, ""};
   panel.log_y = positive;
@@ -108,7 +121,7 @@ std::vector<RunOutcome> validate(const TuneSpec& spec, const TuneResult& r,
   study.title = spec.title + ": validation";
   study.path = spec.path;
   study.logs_dir = spec.out_dir + "/validation";
-  study.figures_dir = spec.out_dir + "/figures";
+  study.figures_dir = spec.figures_dir;
   study.report = spec.out_dir + "/validation.md";
   study.csv = spec.out_dir + "/validation.csv";
   study.metrics = spec.metrics;
@@ -142,18 +155,6 @@ std::vector<RunOutcome> validate(const TuneSpec& spec, const TuneResult& r,
     if (opt.message && line.rfind("warning", 0) == 0) opt.message(line);
   };
   return run_study(study, registry, so);
-}
-
-std::string group_slug(const std::string& text) {
-  std::string slug;
-  for (char c : text) {
-    if (std::isalnum(static_cast<unsigned char>(c)))
-      slug += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    else if (!slug.empty() && slug.back() != '-')
-      slug += '-';
-  }
-  while (!slug.empty() && slug.back() == '-') slug.pop_back();
-  return slug;
 }
 
 void write_stage_section(std::ostream& md, const TuneSpec& spec, const TuneResult& r,
@@ -209,8 +210,9 @@ void write_report(const TuneSpec& spec, const TuneResult& r, const std::string& 
   for (const auto& s : tuned_sets) md << " `--set " << s.key << "=" << s.value << "`";
   md << "\n\n## Stages\n";
   for (std::size_t k = 0; k < r.stages.size(); ++k) write_stage_section(md, spec, r, k);
+  const fs::path report_dir = fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path();
   if (!convergence.empty())
-    md << "\n![convergence](" << fs::path(convergence).filename().string() << ")\n";
+    md << "\n![convergence](" << fs::relative(convergence, report_dir).string() << ")\n";
   md << "\n## Validation: start against tuned, every scenario\n\n| run |";
   for (const auto& m : spec.metrics) md << " " << m.name << " |";
   md << "\n|---|";
@@ -226,9 +228,11 @@ void write_report(const TuneSpec& spec, const TuneResult& r, const std::string& 
   }
   if (figures_drawn)
     for (const auto& sc : spec.scenarios) {
-      const std::string png = "figures/" + group_slug(spec.name + "-validation-" + sc.name) + ".png";
-      if (fs::exists(spec.out_dir + "/" + png))
-        md << "\n### " << sc.name << "\n\n![" << sc.name << ": start and tuned](" << png << ")\n";
+      const std::string png =
+          spec.figures_dir + "/" + group_slug(spec.name + "-validation-" + sc.name) + ".png";
+      if (fs::exists(png))
+        md << "\n### " << sc.name << "\n\n![" << sc.name << ": start and tuned]("
+           << fs::relative(png, report_dir).string() << ")\n";
     }
 }
 
@@ -246,7 +250,8 @@ std::string write_tune_outputs(const TuneSpec& spec, const TuneResult& r, const 
   Study study;
   const std::vector<RunOutcome> validation =
       validate(spec, r, registry, opt, figures && warning.empty(), start, tuned, study);
-  const std::string report = spec.out_dir + "/REPORT.md";
+  const std::string report = spec.report;
+  if (!fs::path(report).parent_path().empty()) fs::create_directories(fs::path(report).parent_path());
   write_report(spec, r, convergence, validation, figures && warning.empty(), tuned, report);
   return report;
 }

@@ -651,7 +651,8 @@ int main(int argc, char** argv) {
       "Tune diagram parameters to a specification (docs/tuning-auto.md): stage by stage, "
       "NLopt (a seeded global phase, then a local one) minimises a weighted sum of study "
       "metrics over scenarios, constraints as a penalty. Writes OUT/journal.csv as it goes, "
-      "OUT/tuned.yaml, OUT/REPORT.md with the convergence and before/after figures, and the "
+      "OUT/tuned.yaml, the report (default OUT/REPORT.md) with the convergence and before/after "
+      "figures, and the "
       "validation of start and tuned values on every scenario. Exit 0 when every constraint "
       "holds at the result, 3 when the best point found violates one (the report names it), "
       "1 runtime error, 2 bad input, 130 interrupted (--resume continues)");

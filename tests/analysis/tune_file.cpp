@@ -75,7 +75,7 @@ TEST_CASE("tune parameters start at the diagram's values and set whole lists ele
           "[analysis][tune]") {
   const std::string path =
       tune_file("tune_starts", toy_body("  - {path: layer.kappa_a, min: 0.001, max: 0.1}\n"
-                                        "  - {path: layer.sigma_y[1], min: 1, max: 1000, scale: log}\n"
+                                        "  - {path: \"layer.sigma_y[1]\", min: 1, max: 1000, scale: log}\n"
                                         "  - {path: layer.tau, min: 0.01, max: 1, start: 0.2}"));
   TuneSpec spec = load_tune(path);
   REQUIRE(spec.parameters.size() == 3);

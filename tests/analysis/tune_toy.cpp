@@ -20,7 +20,7 @@ using namespace aidrive;
 
 namespace {
 
-const double kappa_min = 1e-4, kappa_max = 0.1;
+const double kappa_min = 1e-4, kappa_max = 1;
 
 // The toy tune file with `constraints` (YAML lines) and a budget, its output in `dir`.
 TuneSpec toy_spec(const std::string& dir, const std::string& constraints, int evaluations) {

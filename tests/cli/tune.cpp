@@ -54,11 +54,12 @@ TEST_CASE("aidrive tune writes the overlay, the journal and the report, exit 0 w
   CHECK(report.find("step-tuned") != std::string::npos);  // the validation run
   // The overlay's set list runs the tuned diagram.
   const std::string overlay = test::file_bytes(dir + "/out/tuned.yaml");
-  const auto at = overlay.find("layer.kappa_a=");
-  REQUIRE(at != std::string::npos);
+  const auto at = overlay.find("set: [\"layer.kappa_a=") + 7;
+  REQUIRE(at > 7);
   const std::string set = overlay.substr(at, overlay.find('"', at) - at);
   const auto run = test::aidrive_cli("run " + test::source_path("examples/tune/first_order.yaml") +
                                      " --no-plot -q --out " + dir + "/run --set " + set);
+  INFO(run.out);
   CHECK(run.code == 0);
 }
 

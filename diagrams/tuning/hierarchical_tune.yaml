@@ -1,0 +1,90 @@
+# `aidrive tune` of the thesis' hierarchical controller (diagrams/hierarchical.yaml),
+# bottom-up as the thesis tunes it (ch. 6.1.3, docs/tuning.md), against the hand
+# tuning shipped in the diagram (the start values). docs/tuning-auto.md.
+#
+# The specification, written down before tuning:
+#   - objective: the integral of the absolute error (IAE, rad/s s) of both wheel
+#     speeds (encoders) against the speeds the kinematics ask for, from the step at
+#     1 s to 3 s, summed over the circle (v = 0.2 m/s, omega = 0.4 rad/s) and the
+#     pivot (omega = 0.4 rad/s), on the box and on the ground;
+#   - constraints, on the box (where the thesis tuned): both wheels settle (2 %)
+#     within 0.5 s with at most 5 % overshoot; everywhere: every run completes and
+#     the wheel speeds stay below 20 rad/s (`stable`);
+#   - noise off (a 2 % band is the size of the encoder noise, docs/tuning.md), the
+#     fast solver (rosenbrock2 at 0.5 ms), 3 s runs.
+#   The growth rate of `aidrive stability` is not a constraint here: the wheel angles
+#   and the robot's pose are integrators, neutral modes at 0 1/s whatever the tuning.
+#
+#   aidrive tune diagrams/tuning/hierarchical_tune.yaml -j2     # ~10 min on 2 cores
+#
+# Wheel speeds asked for (r = 0.098 m, b = 0.5621 m): circle w_L = (0.2 - 0.4 b/2)/r
+# = 0.8937, w_R = (0.2 + 0.4 b/2)/r = 3.1880; pivot -/+ 0.4 (b/2)/r = -/+ 1.1471 rad/s.
+tune: auto_tuning
+title: "Automatic tuning of the hierarchical controller (aidrive tune)"
+out: runs/tune/auto_tuning
+report: docs/results/auto_tuning.md
+figures: docs/figures
+seed: 1
+optimiser: {global: crs2, local: bobyqa, global_share: 0.5}
+penalty: {weight: 100, failed: 1.0e6}
+defaults:
+  diagram: diagrams/hierarchical.yaml
+  set: [time.solver=rosenbrock2, time.step=0.0005, time.duration=3, log.rate=100]
+parameters:
+  - {path: bottom.kappa_a, min: 0.01, max: 1, scale: log}
+  - {path: bottom.kappa_x, min: 0.05, max: 5, scale: log}
+  - {path: "bottom.sigma_y[0]", min: 0.01, max: 10, scale: log}
+  - {path: top.kappa_x, min: 0.01, max: 1, scale: log}
+  - {path: top.sigma_x, min: 0.002, max: 1, scale: log}
+  - {path: top.kappa_v, min: 1, max: 200, scale: log}
+  - {path: top.c, min: 0.005, max: 1, scale: log}
+scenarios:
+  - {name: circle-box, set: [plant.on_box=true], noise: false}
+  - {name: pivot-box, set: [plant.on_box=true, "cmd.after=[0,0,0.4]"], noise: false}
+  - {name: circle-ground, noise: false}
+  - {name: pivot-ground, set: ["cmd.after=[0,0,0.4]"], noise: false}
+metrics:
+  - {name: "IAE w_L circle", kind: iae, signal: "plant.encoders[0]", target: "0.8937", from: 1.0}
+  - {name: "IAE w_R circle", kind: iae, signal: "plant.encoders[1]", target: "3.1880", from: 1.0}
+  - {name: "IAE w_L pivot", kind: iae, signal: "plant.encoders[0]", target: "-1.1471", from: 1.0}
+  - {name: "IAE w_R pivot", kind: iae, signal: "plant.encoders[1]", target: "1.1471", from: 1.0}
+  - {name: "w_L settling 2% [s]", kind: settling_time, signal: "plant.encoders[0]", from: 1.0}
+  - {name: "w_R settling 2% [s]", kind: settling_time, signal: "plant.encoders[1]", from: 1.0}
+  - {name: "w_L overshoot [%]", kind: overshoot, signal: "plant.encoders[0]", from: 1.0}
+  - {name: "w_R overshoot [%]", kind: overshoot, signal: "plant.encoders[1]", from: 1.0}
+  - {name: "stable", kind: stable, signal: "plant.encoders[1]", bound: 20}
+objective:
+  - {metric: "IAE w_L circle", scenarios: [circle-box, circle-ground]}
+  - {metric: "IAE w_R circle", scenarios: [circle-box, circle-ground]}
+  - {metric: "IAE w_L pivot", scenarios: [pivot-box, pivot-ground]}
+  - {metric: "IAE w_R pivot", scenarios: [pivot-box, pivot-ground]}
+constraints:
+  - {metric: "w_L settling 2% [s]", max: 0.5, scenarios: [circle-box, pivot-box]}
+  - {metric: "w_R settling 2% [s]", max: 0.5, scenarios: [circle-box, pivot-box]}
+  - {metric: "w_L overshoot [%]", max: 5, scenarios: [circle-box, pivot-box]}
+  - {metric: "w_R overshoot [%]", max: 5, scenarios: [circle-box, pivot-box]}
+  - {metric: stable, min: 1}
+stages:
+  # 1. The bottom layer: its action and belief rates and the encoder variance, on the box.
+  - name: bottom layer
+    parameters: [bottom.kappa_a, bottom.kappa_x, "bottom.sigma_y[0]"]
+    scenarios: [circle-box, pivot-box]
+    objective:
+      - {metric: "IAE w_L circle", scenarios: [circle-box]}
+      - {metric: "IAE w_R circle", scenarios: [circle-box]}
+      - {metric: "IAE w_L pivot", scenarios: [pivot-box]}
+      - {metric: "IAE w_R pivot", scenarios: [pivot-box]}
+    budget: {evaluations: 150}
+  # 2. The top layer's beliefs: rate and prior variance, on the box and the ground.
+  - name: top layer
+    parameters: [top.kappa_x, top.sigma_x]
+    budget: {evaluations: 100}
+  # 3. The causal states: kappa_v and the coefficient c on the message from below.
+  - name: causal states
+    parameters: [top.kappa_v, top.c]
+    budget: {evaluations: 100}
+compare:
+  - {title: "left wheel, encoder (rad/s)", signals: ["plant.encoders[0]"]}
+  - {title: "right wheel, encoder (rad/s)", signals: ["plant.encoders[1]"]}
+  - {title: "causal states mu_v (rad/s)", signals: ["top.mu_v[0]", "top.mu_v[1]"]}
+  - {title: "PWM", signals: ["bottom.action"]}
