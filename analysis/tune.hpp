@@ -86,6 +86,7 @@ struct TuneSpec {
   std::string out_dir;      ///< journal, overlay, validation logs
   std::string report;       ///< the Markdown report (default OUT/REPORT.md)
   std::string figures_dir;  ///< convergence and before/after figures (default OUT/figures)
+  std::string intro;        ///< Markdown placed before the report's own text (instead of a title)
   std::vector<TuneParameter> parameters;
   std::vector<TuneScenario> scenarios;
   std::vector<MetricSpec> metrics;

@@ -280,7 +280,7 @@ TuneSpec load_tune(const std::string& path) {
   const YAML::Node root = read_yaml(path);
   if (!root.IsMap()) throw InputError("a tune file must be a mapping", path);
   check_keys(root, path, "tune",
-             {"tune", "title", "out", "report", "figures", "seed", "optimiser", "penalty", "defaults", "parameters",
+             {"tune", "title", "out", "report", "figures", "intro", "seed", "optimiser", "penalty", "defaults", "parameters",
               "scenarios", "metrics", "objective", "constraints", "budget", "stages", "compare"});
   TuneSpec spec;
   spec.path = path;
@@ -290,6 +290,7 @@ TuneSpec load_tune(const std::string& path) {
   spec.report = root["report"] ? text(root["report"], path, "report") : spec.out_dir + "/REPORT.md";
   spec.figures_dir =
       root["figures"] ? text(root["figures"], path, "figures") : spec.out_dir + "/figures";
+  if (root["intro"]) spec.intro = text(root["intro"], path, "intro");
   if (YAML::Node s = root["seed"]) spec.seed = static_cast<unsigned>(number(s, path, "seed"));
   if (YAML::Node o = root["optimiser"]) optimiser(o, path, spec);
   if (YAML::Node p = root["penalty"]) {

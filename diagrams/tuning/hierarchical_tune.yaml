@@ -15,7 +15,7 @@
 #   The growth rate of `aidrive stability` is not a constraint here: the wheel angles
 #   and the robot's pose are integrators, neutral modes at 0 1/s whatever the tuning.
 #
-#   aidrive tune diagrams/tuning/hierarchical_tune.yaml -j2     # ~10 min on 2 cores
+#   aidrive tune diagrams/tuning/hierarchical_tune.yaml -j2
 #
 # Wheel speeds asked for (r = 0.098 m, b = 0.5621 m): circle w_L = (0.2 - 0.4 b/2)/r
 # = 0.8937, w_R = (0.2 + 0.4 b/2)/r = 3.1880; pivot -/+ 0.4 (b/2)/r = -/+ 1.1471 rad/s.
@@ -24,15 +24,16 @@ title: "Automatic tuning of the hierarchical controller (aidrive tune)"
 out: runs/tune/auto_tuning
 report: docs/results/auto_tuning.md
 figures: docs/figures
+intro: docs/results_intro_auto_tuning.md
 seed: 1
-optimiser: {global: crs2, local: bobyqa, global_share: 0.5}
+optimiser: {global: crs2, local: bobyqa, global_share: 0.8}
 penalty: {weight: 100, failed: 1.0e6}
 defaults:
   diagram: diagrams/hierarchical.yaml
   set: [time.solver=rosenbrock2, time.step=0.0005, time.duration=3, log.rate=100]
 parameters:
   - {path: bottom.kappa_a, min: 0.01, max: 1, scale: log}
-  - {path: bottom.kappa_x, min: 0.05, max: 5, scale: log}
+  - {path: bottom.kappa_x, min: 0.05, max: 20, scale: log}
   - {path: "bottom.sigma_y[0]", min: 0.01, max: 10, scale: log}
   - {path: top.kappa_x, min: 0.01, max: 1, scale: log}
   - {path: top.sigma_x, min: 0.002, max: 1, scale: log}
@@ -74,15 +75,15 @@ stages:
       - {metric: "IAE w_R circle", scenarios: [circle-box]}
       - {metric: "IAE w_L pivot", scenarios: [pivot-box]}
       - {metric: "IAE w_R pivot", scenarios: [pivot-box]}
-    budget: {evaluations: 150}
+    budget: {evaluations: 600}
   # 2. The top layer's beliefs: rate and prior variance, on the box and the ground.
   - name: top layer
     parameters: [top.kappa_x, top.sigma_x]
-    budget: {evaluations: 100}
+    budget: {evaluations: 450}
   # 3. The causal states: kappa_v and the coefficient c on the message from below.
   - name: causal states
     parameters: [top.kappa_v, top.c]
-    budget: {evaluations: 100}
+    budget: {evaluations: 450}
 compare:
   - {title: "left wheel, encoder (rad/s)", signals: ["plant.encoders[0]"]}
   - {title: "right wheel, encoder (rad/s)", signals: ["plant.encoders[1]"]}
