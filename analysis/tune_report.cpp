@@ -164,8 +164,9 @@ void write_stage_section(std::ostream& md, const TuneSpec& spec, const TuneResul
   md << fmt::format("\n### Stage {}: {}\n\n", k + 1, st.name);
   std::vector<std::string> scen;
   for (std::size_t i : st.scenarios) scen.push_back(spec.scenarios[i].name);
-  md << fmt::format("Scenarios: {}. {} evaluations ({} simulated, {} replayed from the journal) "
-                    "in {:.1f} s. Best: {} ({}).\n\n",
+  md << fmt::format("Scenarios: {}. {} evaluations ({} simulated by this command, {} taken from "
+                    "the journal: revisited points and, with --resume, earlier runs) in {:.1f} s. "
+                    "Best: {} ({}).\n\n",
                     fmt::join(scen, ", "), sr.evaluations, sr.simulated,
                     sr.evaluations - sr.simulated, sr.wall_seconds, num(sr.best_eval.penalised),
                     sr.best_eval.status);
