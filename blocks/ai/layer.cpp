@@ -18,6 +18,7 @@ Layer::Layer(const Params& p) : m_(parse_layer_model(p)), w_(m_) {
   if (m_.n_v > 0)
     in_below_ =
         add_input("below", m_.n_v);
+  if (m_.external_causes) in_causes_ = add_input("causes", lx);
 
   out_mu_x_ = add_output("mu_x", lx);
   if (m_.n_v > 0) {
@@ -75,7 +76,8 @@ void Layer::rhs(const Context& c, VecMap dx) {
                  w_);
   }
   fresh_ = false;  // used once: the next call at this instant may follow a state change
-  layer_rhs_from_errors(m_, x, input_or_empty(c, in_below_), w_, dx);
+  layer_rhs_from_errors(m_, x, input_or_empty(c, in_below_), w_, dx,
+                        in_causes_ >= 0 ? c.u(in_causes_).data() : nullptr);
 }
 
 void Layer::derivatives(const Context& c, VecMap dxc) {
@@ -97,14 +99,15 @@ void Layer::linear_part() {
   flow_prior_ = Eigen::MatrixXd::Zero(n, nx);
   flow_y_ = Eigen::MatrixXd::Zero(n, ly);
   flow_below_ = Eigen::MatrixXd::Zero(n, nv);
+  flow_causes_ = Eigen::MatrixXd::Zero(n, m_.external_causes ? m_.len(nx) : 0);
   up_x_ = Eigen::MatrixXd::Zero(nx, n);
   up_prior_ = Eigen::MatrixXd::Zero(nx, nx);
   grad_a_ = Vector::Zero(m_.n_a);
-  Vector x(n), eta(nx), y(ly), below(nv), dx(n), up(nx);
+  Vector x(n), eta(nx), y(ly), below(nv), dx(n), up(nx), causes(flow_causes_.cols());
   auto column = [&](Eigen::MatrixXd& flow, Eigen::MatrixXd* up_of, Vector& v, int j) {
-    x.setZero(), eta.setZero(), y.setZero(), below.setZero();
+    x.setZero(), eta.setZero(), y.setZero(), below.setZero(), causes.setZero();
     v[j] = 1.0;
-    layer_rhs(m_, x, eta, y, below, w_, dx);
+    layer_rhs(m_, x, eta, y, below, w_, dx, m_.external_causes ? causes.data() : nullptr);
     dx.tail(m_.n_a) = -m_.kappa_a * w_.dF_da;  // a' = -kappa_a dF/da, unbounded
     flow.col(j) = dx;
     layer_up(m_, w_, up);
@@ -114,6 +117,7 @@ void Layer::linear_part() {
   for (int j = 0; j < nx; ++j) column(flow_prior_, &up_prior_, eta, j);
   for (int j = 0; j < ly; ++j) column(flow_y_, nullptr, y, j);
   for (int j = 0; j < nv; ++j) column(flow_below_, nullptr, below, j);
+  for (int j = 0; j < causes.size(); ++j) column(flow_causes_, nullptr, causes, j);
 }
 
 // The linear maps, with an action's rows zero where it is held on a bound
@@ -127,6 +131,7 @@ void Layer::jacobian(const Context& c, BlockJacobian& J) {
   J.dx_du[in_prior_] = flow_prior_;
   if (in_y_ >= 0) J.dx_du[in_y_] = flow_y_;
   if (in_below_ >= 0) J.dx_du[in_below_] = flow_below_;
+  if (in_causes_ >= 0) J.dx_du[in_causes_] = flow_causes_;
   layer_dF_da(m_, w_, grad_a_);
   for (int i = 0; i < na; ++i) {
     const double rate = -m_.kappa_a * grad_a_[i];
@@ -165,11 +170,14 @@ BlockDoc layer_doc() {
                                  "pi_v",    "sigma_v", "kappa_v", "c",       "mu_v0",
                                  "dy_dv",   "n_a",     "dy_da",   "kappa_a", "a_min",
                                  "a_max",   "a0",      "r",       "b",       "alpha",
-                                 "rate",    "f",       "g_y",     "g_v"});
+                                 "rate",    "f",       "g_y",     "g_v",     "external_causes"});
   doc.inputs = {
       {"prior", "n_x", "eta, the prior on mu_x (order 0; higher orders are zero)"},
       {"y", "n_y*(order+1)", "generalized observations (only with n_y/G_y), e.g. a generalizer"},
       {"below", "n_v", "message from the layer below (its up; only with causal states)"},
+      {"causes", "n_x*(order+1)",
+       "dF_v/dmu_x~ of the causal_state blocks the layer feeds (their grad_mu_x, summed; only "
+       "with external_causes); added to dF/dmu_x~, no feedthrough"},
   };
   doc.outputs = {
       {"mu_x", "n_x*(order+1)", "generalized beliefs mu_x~ (state)"},

@@ -52,14 +52,14 @@ class Layer : public Block {
   int state_size_ = 0;
   // The flow and `up` are linear in the state and inputs (eq. 4.9, 5.2, 2.13,
   // 5.5, 6.1, 5.4) but for the action bounds: their matrices, taken once.
-  Eigen::MatrixXd flow_x_, flow_prior_, flow_y_, flow_below_, up_x_, up_prior_;
+  Eigen::MatrixXd flow_x_, flow_prior_, flow_y_, flow_below_, flow_causes_, up_x_, up_prior_;
   Vector grad_a_;
   // output() leaves the errors of (t, state, prior, y) in w_; the engine calls
   // derivatives()/update() next at the same instant, which reuse them (block.hpp).
   bool fresh_ = false;
   double fresh_t_ = 0.0;
   const double* fresh_x_ = nullptr;
-  int in_prior_ = -1, in_y_ = -1, in_below_ = -1;
+  int in_prior_ = -1, in_y_ = -1, in_below_ = -1, in_causes_ = -1;
   int out_mu_x_ = -1, out_mu_v_ = -1, out_down_ = -1, out_action_ = -1, out_F_ = -1, out_up_ = -1;
 };
 

@@ -78,6 +78,9 @@ const std::map<std::string, ParamDoc>& catalogue() {
         {"g_v", "none (G_v)",
          "nonlinear causal map g_v(mu): one expression of mu[i] and params: per causal state; "
          "instead of G_v / G_v_kinematics"},
+        {"external_causes", "false",
+         "true: the layer feeds causal_state blocks (a branching hierarchy, thesis ch. 8); adds "
+         "the input causes, their summed grad_mu_x, added to dF/dmu_x (eq. 5.5)"},
         {"rate", "none (continuous)",
          "Hz; without it the state is continuous (integrated by the solver), with it the block "
          "is discrete and updates its state by forward Euler at this rate (the thesis: 500)"},
@@ -225,8 +228,6 @@ std::vector<ParamDoc> model_param_docs(const std::vector<std::string>& names) {
   return out;
 }
 
-namespace {
-
 // An expression map (g_y, g_v) instead of a matrix: its number of expressions,
 // checked against n_<x> when given; 0 when the map is linear.
 int parse_expression_map(const Params& p, const std::string& n_name, const std::string& name,
@@ -243,18 +244,27 @@ int parse_expression_map(const Params& p, const std::string& n_name, const std::
   return n;
 }
 
-}  // namespace
+int parse_map(const Params& p, const std::string& n_name, const std::string& expr_name,
+              const std::string& G_name, int n_x, Eigen::MatrixXd& G,
+              std::shared_ptr<const expr::Program>& g) {
+  const int n = parse_expression_map(p, n_name, expr_name, G_name, n_x, g);
+  return n > 0 ? n : parse_mapping(p, n_name, G_name, n_x, G);
+}
+
+std::shared_ptr<const expr::Program> parse_dynamics(const Params& p, int n_x) {
+  if (!p.has("f")) return nullptr;
+  p.require(!p.has("tau"), "tau", "has no effect with f (write the time constant into f)");
+  auto f = expr::compile_parameter(p, "f", expr::symbols(p, {{"mu", n_x}, {"eta", n_x}}));
+  p.require(f->outputs() == n_x, "f",
+            fmt::format("needs n_x = {} expressions, got {}", n_x, f->outputs()));
+  return f;
+}
 
 LayerModel parse_layer_model(const Params& p) {
   LayerModel m;
   m.n_x = parse_count(p, "n_x");
   m.order = parse_order(p);
-  if (p.has("f")) {  // f(mu, eta) replaces the attractor (eta - mu)/tau
-    p.require(!p.has("tau"), "tau", "has no effect with f (write the time constant into f)");
-    m.f = expr::compile_parameter(p, "f", expr::symbols(p, {{"mu", m.n_x}, {"eta", m.n_x}}));
-    p.require(m.f->outputs() == m.n_x, "f",
-              fmt::format("needs n_x = {} expressions, got {}", m.n_x, m.f->outputs()));
-  }
+  m.f = parse_dynamics(p, m.n_x);  // f(mu, eta) replaces the attractor (eta - mu)/tau
   m.tau = parse_tau(p);
   m.kappa_x = p.number("kappa_x", 1.0);
   p.require(m.kappa_x >= 0, "kappa_x", "must not be negative");
@@ -265,15 +275,13 @@ LayerModel parse_layer_model(const Params& p) {
   unused_without(p, kinematic, {"r", "b", "alpha"}, "G_y_kinematics or G_v_kinematics");
 
   // Observations (eq. 2.2).
-  m.n_y = parse_expression_map(p, "n_y", "g_y", "G_y", m.n_x, m.g_y);
-  if (m.n_y == 0) m.n_y = parse_mapping(p, "n_y", "G_y", m.n_x, m.G_y);
+  m.n_y = parse_map(p, "n_y", "g_y", "G_y", m.n_x, m.G_y, m.g_y);
   unused_without(p, m.n_y > 0, {"pi_y", "sigma_y", "n_a", "dy_da", "dy_dv"},
                  "observations (n_y, G_y or G_y_kinematics)");
   if (m.n_y > 0) m.pi_y = parse_precision(p, "pi_y", "sigma_y", m.n_y, m.order);
 
   // Causal states (eq. 5.2-5.4).
-  m.n_v = parse_expression_map(p, "n_v", "g_v", "G_v", m.n_x, m.g_v);
-  if (m.n_v == 0) m.n_v = parse_mapping(p, "n_v", "G_v", m.n_x, m.G_v);
+  m.n_v = parse_map(p, "n_v", "g_v", "G_v", m.n_x, m.G_v, m.g_v);
   unused_without(p, m.n_v > 0, {"pi_v", "sigma_v", "kappa_v", "c", "mu_v0", "dy_dv"},
                  "causal states (n_v, G_v or G_v_kinematics)");
   if (m.n_v > 0) {
@@ -308,6 +316,7 @@ LayerModel parse_layer_model(const Params& p) {
     m.rate = p.number("rate");
     p.require(m.rate > 0 && std::isfinite(m.rate), "rate", "must be positive");
   }
+  m.external_causes = p.boolean("external_causes", false);
   return m;
 }
 
@@ -404,15 +413,21 @@ void evaluate_map(expr::Evaluator& e, const double* mu0, int n_x, Eigen::VectorX
   e.jacobian(value.data(), J.data(), static_cast<int>(J.rows()));
 }
 
+// f(mu_x^(0), eta) and J_f = [df/dmu | df/deta] into w.f0, w.J_f.
+void evaluate_f(const LayerModel& m, const double* mx, const double* eta, LayerWork& w) {
+  const int nx = m.n_x;
+  double* in = w.f->input();
+  std::copy(mx, mx + nx, in);
+  std::copy(eta, eta + nx, in + nx);
+  w.f->jacobian(w.f0.data(), w.J_f.data(), nx);
+}
+
 // eps_x~ of a nonlinear f, local-linear on the higher orders (docs/active_inference.md):
 // eps_x^(0) = mu_x^(1) - f(mu_x^(0), eta), eps_x^(k) = mu_x^(k+1) - (df/dmu) mu_x^(k), k >= 1,
 // with mu_x^(p+1) = 0 (eq. 2.3, 4.9 with f in place of (eta - mu_x)/tau).
-void nonlinear_eps_x(const LayerModel& m, const double* mx, const gc::CRef& eta, LayerWork& w) {
+void nonlinear_eps_x(const LayerModel& m, const double* mx, const double* eta, LayerWork& w) {
   const int nx = m.n_x, p = m.order;
-  double* in = w.f->input();
-  std::copy(mx, mx + nx, in);
-  for (int j = 0; j < nx; ++j) in[nx + j] = eta[j];
-  w.f->jacobian(w.f0.data(), w.J_f.data(), nx);
+  evaluate_f(m, mx, eta, w);
   const double* A = w.J_f.data();  // df/dmu: the first n_x columns
   double* ex = w.eps_x.data();
   for (int i = 0; i < nx; ++i) ex[i] = (p > 0 ? mx[nx + i] : 0.0) - w.f0[i];
@@ -423,61 +438,63 @@ void nonlinear_eps_x(const LayerModel& m, const double* mx, const gc::CRef& eta,
       ex[k * nx + i] = (k < p ? mx[(k + 1) * nx + i] : 0.0) - s;
     }
 }
+
+// eps~ = a~ - g~(mu_x~) and xi = Pi eps: (I ⊗ G) on every order for a linear map,
+// eps^(0) = a^(0) - g(mu_x^(0)), eps^(k) = a^(k) - (dg/dmu) mu_x^(k) for an
+// expression map (eq. 2.2, 5.2; local-linear, eq. 2.7-2.9).
+void map_errors(expr::Evaluator* e, const Eigen::MatrixXd& G, Eigen::VectorXd& g0,
+                Eigen::MatrixXd& J, const double* mx, int n_x, int orders, const double* a,
+                const Eigen::VectorXd& pi, Eigen::VectorXd& eps, Eigen::VectorXd& xi) {
+  if (!e) return minus_per_order(G, a, mx, pi.data(), orders, eps.data(), xi.data());
+  evaluate_map(*e, mx, n_x, g0, J);
+  minus_per_order(J, a, mx, pi.data(), orders, eps.data(), xi.data());
+  for (Eigen::Index i = 0; i < g0.size(); ++i) {
+    eps[i] = a[i] - g0[i];
+    xi[i] = pi[i] * eps[i];
+  }
+}
 }  // namespace
+
+void state_errors(const LayerModel& m, const double* mu_x, const double* eta, LayerWork& w) {
+  const int nx = m.n_x, lx = m.len(nx);
+  double *ex = w.eps_x.data(), *xx = w.xi_x.data();
+  const double* pix = m.pi_x.data();
+  if (m.f) {
+    nonlinear_eps_x(m, mu_x, eta, w);
+  } else {
+    const double tau = m.tau;
+    // eps_x^(k) = mu_x^(k+1) - f(mu_x^(k)) = mu_x^(k+1) + mu_x^(k)/tau, mu_x^(p+1) = 0 (eq. 4.9)
+    for (int i = 0; i < lx - nx; ++i) ex[i] = mu_x[i + nx] + mu_x[i] / tau;
+    for (int i = lx - nx; i < lx; ++i) ex[i] = mu_x[i] / tau;
+    for (int j = 0; j < nx; ++j) ex[j] -= eta[j] / tau;  // order 0 only: - eta/tau (eq. 4.1)
+  }
+  for (int i = 0; i < lx; ++i) xx[i] = pix[i] * ex[i];  // xi = Pi eps
+}
+
+void sensory_errors(const LayerModel& m, const double* mu_x, const double* y, LayerWork& w) {
+  // eps_y^(k) = y^(k) - G_y mu_x^(k) (eq. 2.2, 4.8, 2.10), or g_y local-linear
+  map_errors(w.g_y ? &*w.g_y : nullptr, m.G_y, w.g_y0, w.J_gy, mu_x, m.n_x, m.order + 1, y,
+             m.pi_y, w.eps_y, w.xi_y);
+}
+
+void causal_errors(const LayerModel& m, const double* mu_x, const double* mu_v, LayerWork& w) {
+  // eps_v^(k) = mu_v^(k) - G_v mu_x^(k) (eq. 5.2), or g_v local-linear
+  map_errors(w.g_v ? &*w.g_v : nullptr, m.G_v, w.g_v0, w.J_gv, mu_x, m.n_x, m.order + 1, mu_v,
+             m.pi_v, w.eps_v, w.xi_v);
+}
+
+void model_jacobians(const LayerModel& m, const double* mu_x, const double* eta, LayerWork& w) {
+  if (w.f) evaluate_f(m, mu_x, eta, w);
+  if (w.g_y) evaluate_map(*w.g_y, mu_x, m.n_x, w.g_y0, w.J_gy);
+  if (w.g_v) evaluate_map(*w.g_v, mu_x, m.n_x, w.g_v0, w.J_gv);
+}
 
 void layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_v,
                   const gc::CRef& eta, const gc::CRef& y, LayerWork& w) {
-  if (m.f || m.g_y || m.g_v) return nonlinear_layer_errors(m, mu_x, mu_v, eta, y, w);
-  const int nx = m.n_x, lx = m.len(nx), orders = m.order + 1;
-  const double tau = m.tau;
   const double* mx = mu_x.data();
-  double *ex = w.eps_x.data(), *xx = w.xi_x.data();
-  const double* pix = m.pi_x.data();
-  // eps_x^(k) = mu_x^(k+1) - f(mu_x^(k)) = mu_x^(k+1) + mu_x^(k)/tau, mu_x^(p+1) = 0 (eq. 4.9)
-  for (int i = 0; i < lx - nx; ++i) ex[i] = mx[i + nx] + mx[i] / tau;
-  for (int i = lx - nx; i < lx; ++i) ex[i] = mx[i] / tau;
-  for (int j = 0; j < nx; ++j) ex[j] -= eta[j] / tau;   // order 0 only: - eta/tau (eq. 4.1)
-  for (int i = 0; i < lx; ++i) xx[i] = pix[i] * ex[i];  // xi = Pi eps
-  // eps_y^(k) = y^(k) - G_y mu_x^(k) (eq. 2.2, 4.8, 2.10)
-  if (m.n_y > 0)
-    minus_per_order(m.G_y, y.data(), mx, m.pi_y.data(), orders, w.eps_y.data(), w.xi_y.data());
-  // eps_v^(k) = mu_v^(k) - G_v mu_x^(k) (eq. 5.2)
-  if (m.n_v > 0)
-    minus_per_order(m.G_v, mu_v.data(), mx, m.pi_v.data(), orders, w.eps_v.data(), w.xi_v.data());
-}
-
-void nonlinear_layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_v,
-                            const gc::CRef& eta, const gc::CRef& y, LayerWork& w) {
-  const int nx = m.n_x, lx = m.len(nx), orders = m.order + 1;
-  const double* mx = mu_x.data();
-  if (m.f) {
-    nonlinear_eps_x(m, mx, eta, w);
-  } else {  // eq. 4.9
-    const double tau = m.tau;
-    double* ex = w.eps_x.data();
-    for (int i = 0; i < lx - nx; ++i) ex[i] = mx[i + nx] + mx[i] / tau;
-    for (int i = lx - nx; i < lx; ++i) ex[i] = mx[i] / tau;
-    for (int j = 0; j < nx; ++j) ex[j] -= eta[j] / tau;
-  }
-  for (int i = 0; i < lx; ++i) w.xi_x[i] = m.pi_x[i] * w.eps_x[i];
-  // eps^(0) = a^(0) - g(mu_x^(0)), eps^(k) = a^(k) - (dg/dmu) mu_x^(k) (eq. 2.2, 5.2)
-  const auto map_errors = [&](expr::Evaluator* e, const Eigen::MatrixXd& G, Eigen::VectorXd& g0,
-                              Eigen::MatrixXd& J, const double* a, const Eigen::VectorXd& pi,
-                              Eigen::VectorXd& eps, Eigen::VectorXd& xi) {
-    if (!e) return minus_per_order(G, a, mx, pi.data(), orders, eps.data(), xi.data());
-    evaluate_map(*e, mx, nx, g0, J);
-    minus_per_order(J, a, mx, pi.data(), orders, eps.data(), xi.data());
-    for (Eigen::Index i = 0; i < g0.size(); ++i) {
-      eps[i] = a[i] - g0[i];
-      xi[i] = pi[i] * eps[i];
-    }
-  };
-  if (m.n_y > 0)
-    map_errors(w.g_y ? &*w.g_y : nullptr, m.G_y, w.g_y0, w.J_gy, y.data(), m.pi_y, w.eps_y,
-               w.xi_y);
-  if (m.n_v > 0)
-    map_errors(w.g_v ? &*w.g_v : nullptr, m.G_v, w.g_v0, w.J_gv, mu_v.data(), m.pi_v, w.eps_v,
-               w.xi_v);
+  state_errors(m, mx, eta.data(), w);                     // eq. 4.9
+  if (m.n_y > 0) sensory_errors(m, mx, y.data(), w);      // eq. 4.8
+  if (m.n_v > 0) causal_errors(m, mx, mu_v.data(), w);    // eq. 5.2
 }
 
 namespace {
@@ -538,7 +555,11 @@ void layer_dF_dmu_x(const LayerModel& m, const LayerWork& w, gc::Ref out) {
   }
   // d eps_y/d mu_x = -G_y (or -dg_y/dmu), eq. 4.14; -G_v (or -dg_v/dmu), eq. 5.5
   if (m.n_y > 0) sub_per_order_transpose(m.g_y ? w.J_gy : m.G_y, w.xi_y.data(), orders, g);
-  if (m.n_v > 0) sub_per_order_transpose(m.g_v ? w.J_gv : m.G_v, w.xi_v.data(), orders, g);
+  if (m.n_v > 0) causal_dF_dmu_x(m, w, g);
+}
+
+void causal_dF_dmu_x(const LayerModel& m, const LayerWork& w, double* out) {
+  sub_per_order_transpose(m.g_v ? w.J_gv : m.G_v, w.xi_v.data(), m.order + 1, out);  // eq. 5.5
 }
 
 void layer_dF_dmu_v(const LayerModel& m, const LayerWork& w, const gc::CRef& below, gc::Ref out) {
@@ -601,12 +622,14 @@ void layer_flow(const LayerModel& m, const LayerWork& w, const gc::CRef& mu_x, c
 }
 
 void layer_rhs_from_errors(const LayerModel& m, const gc::CRef& x, const gc::CRef& below,
-                           LayerWork& w, gc::Ref dx) {
+                           LayerWork& w, gc::Ref dx, const double* causes) {
   const int lx = m.len(m.n_x), lv = m.len(m.n_v);
   const auto mu_x = x.segment(0, lx);
   const auto mu_v = x.segment(lx, lv);
   const auto a = x.segment(lx + lv, m.n_a);
   layer_dF_dmu_x(m, w, w.dF_dmu_x);
+  if (causes)  // + dF_v/dmu_x~ of the causal_state blocks this layer feeds (eq. 5.5)
+    for (int i = 0; i < lx; ++i) w.dF_dmu_x[i] += causes[i];
   if (m.n_v > 0) layer_dF_dmu_v(m, w, below, w.dF_dmu_v);
   if (m.n_a > 0) layer_dF_da(m, w, w.dF_da);
   layer_flow(m, w, mu_x, mu_v, a, dx.segment(0, lx), dx.segment(lx, lv),
@@ -614,10 +637,10 @@ void layer_rhs_from_errors(const LayerModel& m, const gc::CRef& x, const gc::CRe
 }
 
 void layer_rhs(const LayerModel& m, const gc::CRef& x, const gc::CRef& eta, const gc::CRef& y,
-               const gc::CRef& below, LayerWork& w, gc::Ref dx) {
+               const gc::CRef& below, LayerWork& w, gc::Ref dx, const double* causes) {
   const int lx = m.len(m.n_x), lv = m.len(m.n_v);
   layer_errors(m, x.segment(0, lx), x.segment(lx, lv), eta, y, w);
-  layer_rhs_from_errors(m, x, below, w, dx);
+  layer_rhs_from_errors(m, x, below, w, dx, causes);
 }
 
 }  // namespace aidrive

@@ -33,6 +33,9 @@ struct LayerModel {
   Eigen::VectorXd a_min, a_max;      ///< n_a action bounds
   Eigen::VectorXd mu_x0, mu_v0, a0;  ///< initial state (generalized for mu)
   double rate = 0.0;                 ///< Hz; 0 = continuous (CVODE), else forward Euler
+  /// The layer feeds external causal_state blocks (thesis ch. 8): their dF_v/dmu_x~
+  /// comes in on the input `causes` and is added to dF/dmu_x~ (eq. 5.5).
+  bool external_causes = false;
   /// Nonlinear generative model (parameters f, g_y, g_v): expressions of mu (= mu_x^(0))
   /// and, for f, eta; null = the linear form above (tau, G_y, G_v). Used through
   /// their Jacobians at mu_x^(0) on the higher orders (docs/active_inference.md).
@@ -59,6 +62,16 @@ Eigen::VectorXd parse_precision(const Params& p, const std::string& pi_name,
 /// to the identity when n = n_x.
 int parse_mapping(const Params& p, const std::string& n_name, const std::string& G_name, int n_x,
                   Eigen::MatrixXd& G);
+/// parse_mapping, or the expressions `expr_name` (g_y, g_v: of mu[i] and params:) into
+/// `g` instead of a matrix; their count, or 0 when none of the parameters is given.
+int parse_map(const Params& p, const std::string& n_name, const std::string& expr_name,
+              const std::string& G_name, int n_x, Eigen::MatrixXd& G,
+              std::shared_ptr<const expr::Program>& g);
+/// The expressions `f` (n_x of them, of mu[i], eta[i] and params:), null when absent;
+/// `tau` with f is an error.
+std::shared_ptr<const expr::Program> parse_dynamics(const Params& p, int n_x);
+/// Order 0 (n numbers, higher orders zero) or the whole generalized vector; zero if absent.
+Eigen::VectorXd generalized_initial(const Params& p, const std::string& name, int n, int order);
 /// `n_a` and `dy_da` (default identity when n_a = n_y): n_a, or 0 when neither is given.
 int parse_forward_model(const Params& p, int n_y, Eigen::MatrixXd& dy_da);
 /// A number for all n components or a list of n; `fallback` when absent.
@@ -84,10 +97,17 @@ struct LayerWork {
 void layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_v,
                   const gc::CRef& eta, const gc::CRef& y, LayerWork& w);
 
-/// layer_errors for a layer with any of f, g_y, g_v (expressions), local-linear
-/// on the higher orders; also leaves the model's values and Jacobians in `w`.
-void nonlinear_layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_v,
-                            const gc::CRef& eta, const gc::CRef& y, LayerWork& w);
+// The three errors one at a time (each with its weighted form xi = Pi eps), for
+// blocks that compute one part of a layer; linear or local-linear as the model says.
+/// eps_x~ (eq. 2.3, 4.9) and xi_x from mu_x~ and eta (n_x); with f, leaves f0, J_f in `w`.
+void state_errors(const LayerModel& m, const double* mu_x, const double* eta, LayerWork& w);
+/// eps_y~ (eq. 2.2, 4.8) and xi_y from y~ and mu_x~; with g_y, leaves g_y0, J_gy in `w`.
+void sensory_errors(const LayerModel& m, const double* mu_x, const double* y, LayerWork& w);
+/// eps_v~ (eq. 5.2) and xi_v from mu_v~ and mu_x~; with g_v, leaves g_v0, J_gv in `w`.
+void causal_errors(const LayerModel& m, const double* mu_x, const double* mu_v, LayerWork& w);
+/// Only the values and Jacobians of the model's expressions at mu_x^(0) (and eta for f),
+/// for the gradient blocks that take the errors as inputs. No-op for a linear model.
+void model_jacobians(const LayerModel& m, const double* mu_x, const double* eta, LayerWork& w);
 
 /// F_h = 1/2 sum_i [eps_y^T Pi_y eps_y + eps_x^T Pi_x eps_x + eps_v^T Pi_v eps_v] (eq. 5.1).
 double layer_free_energy(const LayerModel& m, const LayerWork& w);
@@ -95,6 +115,10 @@ double layer_free_energy(const LayerModel& m, const LayerWork& w);
 /// dF_h/dmu_x~ = (D + I/tau)^T Pi_x eps_x - (I⊗G_y)^T Pi_y eps_y - (I⊗G_v)^T Pi_v eps_v
 /// (eq. 4.14, 5.5), from the weighted errors in `w`.
 void layer_dF_dmu_x(const LayerModel& m, const LayerWork& w, gc::Ref out);
+
+/// out -= (I⊗G_v)^T Pi_v eps_v~ (with g_v: its Jacobian J_gv): the eps_v part of
+/// dF/dmu_x~ (eq. 5.5), from xi_v in `w`; what a causal_state block sends up.
+void causal_dF_dmu_x(const LayerModel& m, const LayerWork& w, double* out);
 
 /// dF_h/dmu_v~ + c dF_{h-1}/d eta_{h-1}: Pi_v eps_v (d eps_v/d mu_v = I), plus the
 /// optional sign model (I⊗dy_dv)^T Pi_y eps_y (eq. 5.18), plus c times the message
@@ -117,11 +141,13 @@ void layer_flow(const LayerModel& m, const LayerWork& w, const gc::CRef& mu_x, c
 /// Gradients and flow for state x = [mu_x~; mu_v~; a] from the errors already in `w`
 /// (layer_errors at the same mu_x~, mu_v~, eta and y): the part of layer_rhs that
 /// depends on `below`, for a caller that has just computed the errors for its outputs.
+/// `causes` (n_x(p+1), or null) is added to dF/dmu_x~: the gradients dF_v/dmu_x~ of
+/// the causal_state blocks the layer feeds (its input `causes`).
 void layer_rhs_from_errors(const LayerModel& m, const gc::CRef& x, const gc::CRef& below,
-                           LayerWork& w, gc::Ref dx);
+                           LayerWork& w, gc::Ref dx, const double* causes = nullptr);
 
 /// Everything at once: errors, gradients and flow for state x = [mu_x~; mu_v~; a].
 void layer_rhs(const LayerModel& m, const gc::CRef& x, const gc::CRef& eta, const gc::CRef& y,
-               const gc::CRef& below, LayerWork& w, gc::Ref dx);
+               const gc::CRef& below, LayerWork& w, gc::Ref dx, const double* causes = nullptr);
 
 }  // namespace aidrive

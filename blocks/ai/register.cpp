@@ -1,5 +1,6 @@
 #include "blocks/ai/register.hpp"
 
+#include "blocks/ai/causal_state.hpp"
 #include "blocks/ai/df_da.hpp"
 #include "blocks/ai/df_deta.hpp"
 #include "blocks/ai/df_dmu_v.hpp"
@@ -26,6 +27,7 @@ void register_ai_blocks(Registry& registry) {
   registry.add(df_da_doc(), make_factory<DfDa>());
   registry.add(df_deta_doc(), make_factory<DfDeta>());
   registry.add(layer_doc(), make_factory<Layer>());
+  registry.add(causal_state_doc(), make_factory<CausalState>());
 }
 
 }  // namespace aidrive

@@ -1,0 +1,284 @@
+// Branching hierarchies (thesis ch. 8): the causal_state block against the joined
+// layers it takes apart, its gradients against finite differences of the free
+// energy it descends, and examples/branching_jackal.yaml on the simulated Jackal.
+#include <fmt/format.h>
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <random>
+
+#include "blocks/ai/causal_state.hpp"
+#include "blocks/ai/layer_model.hpp"
+#include "engine/errors.hpp"
+#include "tests/ai/fixture.hpp"
+#include "tests/support/sim_helpers.hpp"
+
+using namespace aidrive;
+using namespace aidrive::test;
+
+namespace {
+
+std::string read(const std::string& relative) {
+  std::ifstream in(source_path(relative));
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+std::string replaced_all(std::string text, const std::string& from, const std::string& to) {
+  REQUIRE(text.find(from) != std::string::npos);
+  for (std::size_t at = 0; (at = text.find(from, at)) != std::string::npos; at += to.size())
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+// Largest |a - b| over every row of two columns of equal length.
+double largest_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  REQUIRE(a.size() == b.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  return worst;
+}
+
+double largest(const std::vector<double>& a) {
+  double m = 0.0;
+  for (double x : a) m = std::max(m, std::abs(x));
+  return m;
+}
+
+double mean_over(const RunResult& r, const std::string& column, double t0, double t1) {
+  const auto& t = r.log.t();
+  const auto& c = r.log.column(column);
+  double s = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= t0 && t[k] < t1) s += c[k], ++n;
+  REQUIRE(n > 0);
+  return s / n;
+}
+
+// Central finite difference of f at x, element by element.
+Eigen::VectorXd central_difference(const std::function<double(const Eigen::VectorXd&)>& f,
+                                   const Eigen::VectorXd& x) {
+  const double h = 1e-5;
+  Eigen::VectorXd g(x.size()), xp = x, xm = x;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    xp[i] = x[i] + h;
+    xm[i] = x[i] - h;
+    g[i] = (f(xp) - f(xm)) / (2 * h);
+    xp[i] = xm[i] = x[i];
+  }
+  return g;
+}
+
+double relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).norm() / std::max(1.0, b.norm());
+}
+
+}  // namespace
+
+TEST_CASE("a causal_state block with one child reproduces the joined two-layer controller to "
+          "1e-9",
+          "[ai][branching]") {
+  // examples/two_layer.yaml with the top's causal states taken out into a block: the
+  // same parameters, the top's eps_v gradient coming back on `causes`.
+  const std::string joined = read("examples/two_layer.yaml");
+  std::string split = replaced(joined, "\nblocks:\n", R"(
+blocks:
+  cs: {type: causal_state, n_x: 3, order: 3, G_v_kinematics: body_to_wheels, r: $r, b: $b,
+       sigma_v: [1, 100, 1.0e4, 1.0e6], kappa_v: 10.0, c: 0.05, rate: 500}
+)");
+  split = replaced_all(split, "top.down", "cs.down0");
+  split = replaced(split, "  - bottom.up -> top.below",
+                   "  - bottom.up -> cs.below0\n  - top.mu_x -> cs.mu_x\n  - cs.grad_mu_x -> top.causes");
+  const std::vector<Override> shorter = {{"time.duration", "3"}};
+  std::vector<Override> taken_out = shorter;
+  for (const char* name : {"G_v_kinematics", "r", "b", "sigma_v", "kappa_v", "c"})
+    taken_out.push_back({fmt::format("top.{}", name), "~"});
+  taken_out.push_back({"top.external_causes", "true"});
+  const RunResult a = run_yaml(joined, shorter);
+  const RunResult b = run_yaml(split, taken_out);
+  REQUIRE(a.log.rows() == b.log.rows());
+  for (const std::string col :
+       {"body.out[0]", "body.out[2]", "motors.out[0]", "motors.out[1]", "top.mu_x[0]",
+        "top.mu_x[2]", "top.mu_x[5]", "bottom.mu_x[0]", "bottom.mu_x[1]", "bottom.action[0]",
+        "bottom.action[1]", "bottom.free_energy[0]"}) {
+    INFO(col);
+    CHECK(largest(a.log.column(col)) > 1e-3);  // the run moved
+    CHECK(largest_difference(a.log.column(col), b.log.column(col)) < 1e-9);
+  }
+  for (int i = 0; i < 2; ++i)
+    CHECK(largest_difference(a.log.column(fmt::format("top.down[{}]", i)),
+                             b.log.column(fmt::format("cs.down0[{}]", i))) < 1e-9);
+}
+
+TEST_CASE("a causal_state block's flow and message up are the gradients of F_v plus each "
+          "child's c-weighted free energy",
+          "[ai][branching]") {
+  // F = F_v(mu_v~, mu_x~) + sum_i c_i F_i(eta_i = S_i mu_v^(0)), F_i the free energy of a
+  // real child layer: mu_v~' = D mu_v~ - kappa_v dF/dmu_v~ (eq. 5.4, 6.1) and
+  // grad_mu_x = dF/dmu_x~ (eq. 5.5), against central differences, orders 0..4.
+  std::mt19937 rng(11);
+  for (int order = 0; order <= 4; ++order) {
+    INFO("order " << order);
+    const int n_x = 3, n_v = 2, L = order + 1;
+    const double kappa_v = 1.7;
+    const Eigen::MatrixXd G_v = random_matrix(rng, n_v, n_x);
+    const Eigen::Vector2d c(0.3, -1.4);
+    Driver cs(std::make_unique<CausalState>(make_params(
+        "causal_state", {{"n_x", num(n_x)},
+                         {"order", num(order)},
+                         {"G_v", mat(G_v)},
+                         {"pi_v", vec(random_vector(rng, n_v * L, 0.3, 3.0))},
+                         {"kappa_v", num(kappa_v)},
+                         {"children", mat(Eigen::MatrixXd{{0, 1}, {1, 0}})},  // both, swapped
+                         {"c", vec(c)},
+                         {"mu_v0", vec(random_vector(rng, n_v * L))}})));
+    // Child 0 takes [mu_v[0], mu_v[1]], child 1 [mu_v[1], mu_v[0]]: two different layers.
+    std::vector<LayerModel> child;
+    std::vector<Eigen::VectorXd> child_mu, child_y;
+    for (int i = 0; i < 2; ++i) {
+      child.push_back(parse_layer_model(make_params(
+          "layer", {{"n_x", num(2)},
+                    {"order", num(order)},
+                    {"tau", num(0.4 + i)},
+                    {"pi_x", vec(random_vector(rng, 2 * L, 0.3, 3.0))},
+                    {"G_y", mat(random_matrix(rng, 2, 2))}})));
+      child_mu.push_back(random_vector(rng, 2 * L));
+      child_y.push_back(random_vector(rng, 2 * L));
+    }
+    const auto share = [](int i, const Eigen::VectorXd& mu_v) {
+      return i == 0 ? Eigen::Vector2d(mu_v[0], mu_v[1]) : Eigen::Vector2d(mu_v[1], mu_v[0]);
+    };
+    const auto child_F = [&](int i, const Eigen::VectorXd& eta, Eigen::VectorXd* up) {
+      LayerWork w(child[i]);
+      layer_errors(child[i], child_mu[i], Eigen::VectorXd(), eta, child_y[i], w);
+      if (up) {
+        up->resize(2);
+        layer_up(child[i], w, *up);
+      }
+      return layer_free_energy(child[i], w);
+    };
+    const Eigen::VectorXd mu_x = random_vector(rng, n_x * L);
+    const auto F_v = [&](const Eigen::VectorXd& mu_v, const Eigen::VectorXd& mx) {
+      Eigen::VectorXd eps = mu_v;
+      for (int k = 0; k < L; ++k) eps.segment(k * n_v, n_v) -= G_v * mx.segment(k * n_x, n_x);
+      const auto& pi = dynamic_cast<const CausalState&>(cs.block()).model().pi_v;
+      return 0.5 * eps.dot(pi.cwiseProduct(eps));
+    };
+    const auto F = [&](const Eigen::VectorXd& mu_v) {
+      return F_v(mu_v, mu_x) + c[0] * child_F(0, share(0, mu_v), nullptr) +
+             c[1] * child_F(1, share(1, mu_v), nullptr);
+    };
+    const Eigen::VectorXd mu_v = cs.xc;
+    cs.in("mu_x") = mu_x;
+    for (int i = 0; i < 2; ++i) {
+      Eigen::VectorXd up;
+      child_F(i, share(i, mu_v), &up);
+      cs.in(fmt::format("below{}", i)) = up;  // the child's message, dF_i/d eta_i (eq. 5.4)
+    }
+    cs.output();
+    const Eigen::VectorXd dx = cs.derivatives();
+    Eigen::VectorXd D_mu = Eigen::VectorXd::Zero(n_v * L);  // D mu_v~ (eq. 2.6)
+    D_mu.head(n_v * order) = mu_v.tail(n_v * order);
+    const Eigen::VectorXd grad = (D_mu - dx) / kappa_v;
+    CHECK(relative_error(grad, central_difference(F, mu_v)) < 1e-6);
+    const Eigen::VectorXd grad_x = cs.out("grad_mu_x");
+    CHECK(relative_error(grad_x, central_difference(
+                                     [&](const Eigen::VectorXd& mx) { return F_v(mu_v, mx); },
+                                     mu_x)) < 1e-6);
+    CHECK(cs.out("free_energy")[0] == Approx(F_v(mu_v, mu_x)).epsilon(1e-12));
+    CHECK(cs.out("down0")[0] == mu_v[0]);
+    CHECK(cs.out("down1")[0] == mu_v[1]);
+  }
+}
+
+TEST_CASE("a causal_state block with a nonlinear g_v sends up the exact gradient at order 0",
+          "[ai][branching]") {
+  Driver cs(std::make_unique<CausalState>(make_params(
+      "causal_state", {{"n_x", num(2)},
+                       {"order", num(0)},
+                       {"g_v", Value::strings({"mu[0] * cos(mu[1])", "mu[0] * sin(mu[1])"})},
+                       {"pi_v", vec(Eigen::Vector2d(2.0, 0.5))},
+                       {"mu_v0", vec(Eigen::Vector2d(0.3, -0.2))}})));
+  const Eigen::Vector2d mu_x(0.7, 0.4);
+  cs.in("mu_x") = mu_x;
+  cs.in("below0") = Eigen::Vector2d(0.0, 0.0);
+  cs.output();
+  const auto F_v = [](const Eigen::VectorXd& mx) {
+    const Eigen::Vector2d eps(0.3 - mx[0] * std::cos(mx[1]), -0.2 - mx[0] * std::sin(mx[1]));
+    return 0.5 * (2.0 * eps[0] * eps[0] + 0.5 * eps[1] * eps[1]);
+  };
+  CHECK(relative_error(cs.out("grad_mu_x"), central_difference(F_v, mu_x)) < 1e-7);
+  CHECK(cs.out("free_energy")[0] == Approx(F_v(mu_x)).epsilon(1e-12));
+}
+
+TEST_CASE("a causal_state block's mistakes are errors naming the parameter", "[ai][branching]") {
+  const auto make = [](std::initializer_list<Entry> e) {
+    return std::make_unique<CausalState>(make_params("causal_state", e));
+  };
+  CHECK_THROWS_WITH(make({{"n_x", num(2)}, {"order", num(1)}}), Catch::Contains("n_v"));
+  CHECK_THROWS_WITH(make({{"n_x", num(2)},
+                          {"order", num(1)},
+                          {"n_v", num(2)},
+                          {"children", mat(Eigen::MatrixXd{{0}, {2}})}}),
+                    Catch::Contains("children") && Catch::Contains("not an index"));
+  CHECK_THROWS_WITH(make({{"n_x", num(2)},
+                          {"order", num(1)},
+                          {"n_v", num(2)},
+                          {"children", num(2)},
+                          {"c", vec(Eigen::Vector3d(1, 1, 1))}}),
+                    Catch::Contains("'c'") || Catch::Contains("c:"));
+}
+
+TEST_CASE("the branching Jackal example, its two branches tuned alike, is the hierarchical "
+          "controller of diagrams/hierarchical.yaml to 1e-9, and pivots the robot",
+          "[ai][branching][examples]") {
+  // The hierarchical bottom layer's two wheels do not interact (G_y = I, dy/da = I,
+  // diagonal precisions), so two one-wheel layers fed by a causal_state block compute
+  // the same numbers; a wrong share, a swapped message or a missing c would not.
+  const std::vector<Override> pivot = {{"cmd.after", "[0, 0, 0.4]"}, {"time.duration", "4"}};
+  const RunResult h = run_yaml(read("diagrams/hierarchical.yaml"), pivot);
+  std::string branching = read("examples/branching_jackal.yaml");
+  const RunResult b = run_yaml(branching, pivot);
+  REQUIRE(h.log.rows() == b.log.rows());
+  for (int i = 0; i < 10; ++i) {
+    const std::string col = fmt::format("plant.truth[{}]", i);
+    INFO(col);
+    CHECK(largest_difference(h.log.column(col), b.log.column(col)) < 1e-9);
+  }
+  for (int i = 0; i < 2; ++i) {
+    CHECK(largest_difference(h.log.column(fmt::format("top.mu_v[{}]", i)),
+                             b.log.column(fmt::format("wheels.mu_v[{}]", i))) < 1e-9);
+    CHECK(largest_difference(h.log.column(fmt::format("bottom.action[{}]", i)),
+                             b.log.column(fmt::format("pwm.out[{}]", i))) < 1e-9);
+  }
+  CHECK(largest_difference(h.log.column("bottom.mu_x[0]"), b.log.column("left.mu_x[0]")) < 1e-9);
+  CHECK(largest_difference(h.log.column("bottom.mu_x[1]"), b.log.column("right.mu_x[0]")) < 1e-9);
+  CHECK(largest_difference(h.log.column("top.mu_x[2]"), b.log.column("top.mu_x[2]")) < 1e-9);
+  // The pivot: on the spot (v ~ 0), turning at about the command, the wheels opposite.
+  CHECK(std::abs(mean_over(b, "plant.truth[0]", 3, 4)) < 0.01);
+  CHECK(mean_over(b, "plant.truth[2]", 3, 4) == Approx(0.4).margin(0.08));
+  CHECK(mean_over(b, "plant.truth[3]", 3, 4) < -1.0);
+  CHECK(mean_over(b, "plant.truth[4]", 3, 4) > 1.0);
+}
+
+TEST_CASE("the branching Jackal example drives the thesis' circle with its two wheel layers",
+          "[ai][branching][examples]") {
+  const RunResult r = run_yaml(read("examples/branching_jackal.yaml"), {{"time.duration", "4"}});
+  REQUIRE(r.stats.completed);
+  // v = 0.2 m/s, omega = 0.4 rad/s; omega a little short as the thesis' hierarchical
+  // controller is (its top's belief weighs the wheels against the prior, ch. 7).
+  CHECK(mean_over(r, "plant.truth[0]", 3, 4) == Approx(0.2).margin(0.02));
+  CHECK(mean_over(r, "plant.truth[2]", 3, 4) == Approx(0.4).margin(0.08));
+  // Each side's layer follows its own share of the causal states.
+  CHECK(mean_over(r, "left.mu_x[0]", 3, 4) == Approx(mean_over(r, "wheels.mu_v[0]", 3, 4)).margin(0.05));
+  CHECK(mean_over(r, "right.mu_x[0]", 3, 4) == Approx(mean_over(r, "wheels.mu_v[1]", 3, 4)).margin(0.05));
+  CHECK(mean_over(r, "plant.truth[4]", 3, 4) > mean_over(r, "plant.truth[3]", 3, 4) + 1.0);
+}
