@@ -7,11 +7,12 @@ LayerModel parse(const Params& p) {
   LayerModel m;
   m.n_x = parse_count(p, "n_x");
   m.order = parse_order(p);
+  m.f = parse_dynamics(p, m.n_x);
   m.tau = parse_tau(p);
   m.pi_x = parse_precision(p, "pi_x", "sigma_x", m.n_x, m.order);
-  m.n_y = parse_mapping(p, "n_y", "G_y", m.n_x, m.G_y);
+  m.n_y = parse_map(p, "n_y", "g_y", "G_y", m.n_x, m.G_y, m.g_y);
   if (m.n_y > 0) m.pi_y = parse_precision(p, "pi_y", "sigma_y", m.n_y, m.order);
-  m.n_v = parse_mapping(p, "n_v", "G_v", m.n_x, m.G_v);
+  m.n_v = parse_map(p, "n_v", "g_v", "G_v", m.n_x, m.G_v, m.g_v);
   if (m.n_v > 0) m.pi_v = parse_precision(p, "pi_v", "sigma_v", m.n_v, m.order);
   return m;
 }
@@ -21,6 +22,9 @@ DfDmuX::DfDmuX(const Params& p) : m_(parse(p)), w_(m_) {
   add_input("eps_x", m_.len(m_.n_x));
   if (m_.n_y > 0) in_y_ = add_input("eps_y", m_.len(m_.n_y));
   if (m_.n_v > 0) in_v_ = add_input("eps_v", m_.len(m_.n_v));
+  // A nonlinear model's Jacobians are taken at mu_x^(0) (and eta for f).
+  if (m_.f || m_.g_y || m_.g_v) in_mu_x_ = add_input("mu_x", m_.len(m_.n_x));
+  if (m_.f) in_prior_ = add_input("prior", m_.n_x);
   add_output("grad", m_.len(m_.n_x));
 }
 
@@ -28,19 +32,26 @@ void DfDmuX::output(const Context& c, std::span<Vector> y) {
   gc::weight(m_.pi_x, c.u(0), w_.xi_x);
   if (in_y_ >= 0) gc::weight(m_.pi_y, c.u(in_y_), w_.xi_y);
   if (in_v_ >= 0) gc::weight(m_.pi_v, c.u(in_v_), w_.xi_v);
+  if (in_mu_x_ >= 0)  // J_f, J_gy, J_gv at mu_x^(0), eta (local-linear, eq. 2.7-2.9)
+    model_jacobians(m_, c.u(in_mu_x_).data(), in_prior_ >= 0 ? c.u(in_prior_).data() : nullptr,
+                    w_);
   layer_dF_dmu_x(m_, w_, y[0]);  // eq. 4.14, 5.5
 }
 
 BlockDoc df_dmu_x_doc() {
   return {"df_dmu_x",
           "Gradient of F with respect to the beliefs: dF/dmu_x~ = (D + I/tau)^T Pi_x eps_x~ - "
-          "(I⊗G_y)^T Pi_y eps_y~ - (I⊗G_v)^T Pi_v eps_v~ (eq. 4.14, 5.5)",
-          model_param_docs({"n_x", "order", "tau", "pi_x", "sigma_x", "n_y", "G_y",
-                            "G_y_kinematics", "pi_y", "sigma_y", "n_v", "G_v", "G_v_kinematics",
-                            "pi_v", "sigma_v", "r", "b", "alpha"}),
+          "(I⊗G_y)^T Pi_y eps_y~ - (I⊗G_v)^T Pi_v eps_v~ (eq. 4.14, 5.5); with f, g_y, g_v their "
+          "Jacobians at mu_x^(0) in place of -I/tau, G_y, G_v",
+          model_param_docs({"n_x", "order", "tau", "f", "pi_x", "sigma_x", "n_y", "G_y",
+                            "G_y_kinematics", "g_y", "pi_y", "sigma_y", "n_v", "G_v",
+                            "G_v_kinematics", "g_v", "pi_v", "sigma_v", "r", "b", "alpha"}),
           {{"eps_x", "n_x*(order+1)", "eps_x~"},
            {"eps_y", "n_y*(order+1)", "eps_y~ (only with observations)"},
-           {"eps_v", "n_v*(order+1)", "eps_v~ (only with causal states)"}},
+           {"eps_v", "n_v*(order+1)", "eps_v~ (only with causal states)"},
+           {"mu_x", "n_x*(order+1)",
+            "generalized beliefs, where the Jacobians are taken (only with f, g_y or g_v)"},
+           {"prior", "n_x", "prior eta (only with f)"}},
           {{"grad", "n_x*(order+1)", "dF/dmu_x~"}}};
 }
 

@@ -15,7 +15,7 @@ class DfDmuX : public Block {
  private:
   LayerModel m_;
   LayerWork w_;
-  int in_y_ = -1, in_v_ = -1;
+  int in_y_ = -1, in_v_ = -1, in_mu_x_ = -1, in_prior_ = -1;
 };
 
 BlockDoc df_dmu_x_doc();

@@ -2,22 +2,35 @@
 
 namespace aidrive {
 
-EpsX::EpsX(const Params& p) : n_x_(parse_count(p, "n_x")), tau_(parse_tau(p)) {
-  const int order = parse_order(p);
-  add_input("mu_x", n_x_ * (order + 1));
-  add_input("prior", n_x_);
-  add_output("eps_x", n_x_ * (order + 1));
+namespace {
+LayerModel parse(const Params& p) {
+  LayerModel m;
+  m.n_x = parse_count(p, "n_x");
+  m.order = parse_order(p);
+  m.f = parse_dynamics(p, m.n_x);
+  m.tau = parse_tau(p);
+  m.pi_x = Eigen::VectorXd::Ones(m.len(m.n_x));  // the errors only: no weighting
+  return m;
+}
+}  // namespace
+
+EpsX::EpsX(const Params& p) : m_(parse(p)), w_(m_) {
+  add_input("mu_x", m_.len(m_.n_x));
+  add_input("prior", m_.n_x);
+  add_output("eps_x", m_.len(m_.n_x));
 }
 
 void EpsX::output(const Context& c, std::span<Vector> y) {
-  gc::eps_x(c.u(0), c.u(1), tau_, y[0]);  // eq. 4.9
+  state_errors(m_, c.u(0).data(), c.u(1).data(), w_);  // eq. 4.9 (f: local-linear, eq. 2.7-2.9)
+  y[0] = w_.eps_x;
 }
 
 BlockDoc eps_x_doc() {
   return {"eps_x",
           "State prediction error eps_x~ (eq. 4.9): eps_x^(0) = mu_x' - (eta - mu_x)/tau, "
-          "eps_x^(i) = mu_x^(i+1) + mu_x^(i)/tau",
-          model_param_docs({"n_x", "order", "tau"}),
+          "eps_x^(i) = mu_x^(i+1) + mu_x^(i)/tau; with f: eps_x^(0) = mu_x' - f(mu_x, eta), "
+          "eps_x^(i) = mu_x^(i+1) - (df/dmu) mu_x^(i)",
+          model_param_docs({"n_x", "order", "tau", "f"}),
           {{"mu_x", "n_x*(order+1)", "generalized beliefs mu_x~"},
            {"prior", "n_x", "prior eta (order 0; higher orders zero)"}},
           {{"eps_x", "n_x*(order+1)", "eps_x~"}}};

@@ -1,4 +1,5 @@
-// eps_x~ = D mu_x~ - f~(mu_x~, eta) with f = (eta - mu_x)/tau (eq. 4.9) as a block.
+// eps_x~ = D mu_x~ - f~(mu_x~, eta) (eq. 4.9) as a block: f = (eta - mu_x)/tau, or a
+// nonlinear f(mu, eta) written as expressions, local-linear on the higher orders.
 #pragma once
 
 #include "blocks/ai/layer_model.hpp"
@@ -12,8 +13,8 @@ class EpsX : public Block {
   void output(const Context& c, std::span<Vector> y) override;
 
  private:
-  int n_x_;
-  double tau_;
+  LayerModel m_;  ///< n_x, order, tau or f
+  LayerWork w_;
 };
 
 BlockDoc eps_x_doc();

@@ -1,4 +1,5 @@
-// eps_y~ = y~ - (I ⊗ G_y) mu_x~ (eq. 2.2, 4.8) as a block.
+// eps_y~ = y~ - g_y~(mu_x~) (eq. 2.2, 4.8) as a block: (I ⊗ G_y) mu_x~, or a nonlinear
+// g_y(mu) written as expressions, local-linear on the higher orders.
 #pragma once
 
 #include "blocks/ai/layer_model.hpp"
@@ -12,7 +13,8 @@ class EpsY : public Block {
   void output(const Context& c, std::span<Vector> y) override;
 
  private:
-  Eigen::MatrixXd G_y_;
+  LayerModel m_;  ///< n_x, order, n_y with G_y or g_y
+  LayerWork w_;
 };
 
 BlockDoc eps_y_doc();

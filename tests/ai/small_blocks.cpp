@@ -253,3 +253,155 @@ log: {rate: 20, signals: [layer.mu_x, mu.out, layer.free_energy, F.free_energy, 
   CHECK(worst < 1e-10);
   CHECK(moved > 0.5);  // the beliefs really moved
 }
+
+TEST_CASE("the small blocks with a nonlinear model (f, g_y, g_v) compute the nonlinear layer's "
+          "free energy, gradients and message up",
+          "[ai][blocks][nonlinear]") {
+  std::mt19937 rng(33);
+  const int order = 2, n_x = 2, L = order + 1;
+  const double c = 0.4;
+  const Value f = Value::strings({"(eta[0] - mu[0]^3) / 0.5", "mu[0] * sin(mu[1]) - eta[1] * mu[1]"});
+  const Value g_y = Value::strings({"exp(mu[0]) * mu[1]", "cos(mu[1])", "mu[0] - mu[1]^2"});
+  const Value g_v = Value::strings({"mu[0] * cos(mu[1])", "mu[0] * sin(mu[1])"});
+  const Eigen::VectorXd pi_x = random_vector(rng, n_x * L, 0.5, 2),
+                        pi_y = random_vector(rng, 3 * L, 0.5, 2),
+                        pi_v = random_vector(rng, 2 * L, 0.5, 2);
+  Driver layer(std::make_unique<Layer>(make_params("layer", {{"n_x", num(n_x)},
+                                                            {"order", num(order)},
+                                                            {"f", f},
+                                                            {"pi_x", vec(pi_x)},
+                                                            {"g_y", g_y},
+                                                            {"pi_y", vec(pi_y)},
+                                                            {"g_v", g_v},
+                                                            {"pi_v", vec(pi_v)},
+                                                            {"c", num(c)},
+                                                            {"mu_x0", vec(random_vector(rng, n_x * L))},
+                                                            {"mu_v0", vec(random_vector(rng, 2 * L))}})));
+  layer.in("prior") = random_vector(rng, n_x);
+  layer.in("y") = random_vector(rng, 3 * L);
+  layer.in("below") = random_vector(rng, 2);
+  layer.output();
+  const Vector dx = layer.derivatives();  // kappa = 1: dx = D mu - grad
+  const Vector mu_x = layer.out("mu_x"), mu_v = layer.out("mu_v");
+
+  Driver ex = drive<EpsX>({{"n_x", num(n_x)}, {"order", num(order)}, {"f", f}});
+  ex.in("mu_x") = mu_x;
+  ex.in("prior") = layer.in("prior");
+  ex.output();
+  Driver ey = drive<EpsY>({{"n_x", num(n_x)}, {"order", num(order)}, {"g_y", g_y}});
+  ey.in("y") = layer.in("y");
+  ey.in("mu_x") = mu_x;
+  ey.output();
+  Driver ev = drive<EpsV>({{"n_x", num(n_x)}, {"order", num(order)}, {"g_v", g_v}});
+  ev.in("mu_v") = mu_v;
+  ev.in("mu_x") = mu_x;
+  ev.output();
+  // eps^(0) = a - g(mu^(0)) written out for one component of each
+  CHECK(ey.out("eps_y")[1] == Approx(layer.in("y")[1] - std::cos(mu_x[1])).epsilon(1e-14));
+  CHECK(ev.out("eps_v")[0] == Approx(mu_v[0] - mu_x[0] * std::cos(mu_x[1])).epsilon(1e-14));
+  CHECK(ex.out("eps_x")[0] ==
+        Approx(mu_x[2] - (layer.in("prior")[0] - std::pow(mu_x[0], 3)) / 0.5).epsilon(1e-14));
+
+  Driver F = drive<FreeEnergy>({{"n_x", num(n_x)},
+                                {"order", num(order)},
+                                {"pi_x", vec(pi_x)},
+                                {"n_y", num(3)},
+                                {"pi_y", vec(pi_y)},
+                                {"n_v", num(2)},
+                                {"pi_v", vec(pi_v)}});
+  F.in("eps_x") = ex.out("eps_x");
+  F.in("eps_y") = ey.out("eps_y");
+  F.in("eps_v") = ev.out("eps_v");
+  F.output();
+  CHECK(F.out("free_energy")[0] == Approx(layer.out("free_energy")[0]).epsilon(1e-12));
+
+  Driver up = drive<DfDeta>({{"n_x", num(n_x)}, {"order", num(order)}, {"f", f}, {"pi_x", vec(pi_x)}});
+  up.in("eps_x") = ex.out("eps_x");
+  up.in("mu_x") = mu_x;
+  up.in("prior") = layer.in("prior");
+  up.output();
+  CHECK((up.out("up") - layer.out("up")).norm() < 1e-12);
+
+  Driver gx = drive<DfDmuX>({{"n_x", num(n_x)},
+                             {"order", num(order)},
+                             {"f", f},
+                             {"pi_x", vec(pi_x)},
+                             {"g_y", g_y},
+                             {"pi_y", vec(pi_y)},
+                             {"g_v", g_v},
+                             {"pi_v", vec(pi_v)}});
+  gx.in("eps_x") = ex.out("eps_x");
+  gx.in("eps_y") = ey.out("eps_y");
+  gx.in("eps_v") = ev.out("eps_v");
+  gx.in("mu_x") = mu_x;
+  gx.in("prior") = layer.in("prior");
+  gx.output();
+  CHECK((shift(n_x, L) * mu_x - gx.out("grad") - dx.head(n_x * L)).norm() < 1e-12);
+
+  Driver gv = drive<DfDmuV>({{"order", num(order)}, {"n_v", num(2)}, {"pi_v", vec(pi_v)}, {"c", num(c)}});
+  gv.in("eps_v") = ev.out("eps_v");
+  gv.in("below") = layer.in("below");
+  gv.output();
+  CHECK((shift(2, L) * mu_v - gv.out("grad") - dx.segment(n_x * L, 2 * L)).norm() < 1e-12);
+}
+
+TEST_CASE("a nonlinear layer assembled from the small blocks follows the nonlinear layer block",
+          "[ai][blocks][diagram][nonlinear]") {
+  const RunResult r = run_yaml(R"yaml(
+diagram: assembled_nonlinear_layer
+time: {duration: 4, solver: cvode-bdf, rtol: 1.0e-10, atol: 1.0e-12}
+params: {T: 0.4, pix: [2, 0.5], piy: [1, 0.3]}
+blocks:
+  prior: {type: step, time: 0.5, before: [0, 0], after: [1, -1]}
+  y: {type: sine, amplitude: [1, 0.5, 0.3, 0.2], frequency: 0.5, phase: [0, 1, 1.57, 2.57],
+      bias: [0.2, 0, 0, 0]}
+  layer: {type: layer, n_x: 2, order: 1, f: ["(eta[0] - mu[0]^3) / T", "(eta[1] - mu[1]) / T - mu[0]"],
+          kappa_x: 1.5, pi_x: $pix, g_y: ["sin(mu[0]) + mu[1]", "mu[1] * exp(mu[0] / 4)"], pi_y: $piy,
+          mu_x0: [0.3, -0.2, 0, 0]}
+  mu: {type: integrator, initial: [0.3, -0.2, 0, 0]}
+  ex: {type: eps_x, n_x: 2, order: 1, f: ["(eta[0] - mu[0]^3) / T", "(eta[1] - mu[1]) / T - mu[0]"]}
+  ey: {type: eps_y, n_x: 2, order: 1, g_y: ["sin(mu[0]) + mu[1]", "mu[1] * exp(mu[0] / 4)"]}
+  grad: {type: df_dmu_x, n_x: 2, order: 1, f: ["(eta[0] - mu[0]^3) / T", "(eta[1] - mu[1]) / T - mu[0]"],
+         pi_x: $pix, g_y: ["sin(mu[0]) + mu[1]", "mu[1] * exp(mu[0] / 4)"], pi_y: $piy}
+  up: {type: df_deta, n_x: 2, order: 1, f: ["(eta[0] - mu[0]^3) / T", "(eta[1] - mu[1]) / T - mu[0]"],
+       pi_x: $pix}
+  shift: {type: gain, k: [[0, 0, 1, 0], [0, 0, 0, 1], [0, 0, 0, 0], [0, 0, 0, 0]]}
+  kappa: {type: gain, k: 1.5}
+  flow: {type: sum, signs: "+-"}
+wires:
+  - prior.out -> layer.prior
+  - y.out -> layer.y
+  - mu.out -> ex.mu_x
+  - prior.out -> ex.prior
+  - y.out -> ey.y
+  - mu.out -> ey.mu_x
+  - ex.eps_x -> grad.eps_x
+  - ey.eps_y -> grad.eps_y
+  - mu.out -> grad.mu_x
+  - prior.out -> grad.prior
+  - ex.eps_x -> up.eps_x
+  - mu.out -> up.mu_x
+  - prior.out -> up.prior
+  - mu.out -> shift.in
+  - grad.grad -> kappa.in
+  - shift.out -> flow.in1
+  - kappa.out -> flow.in2
+  - flow.out -> mu.in
+log: {rate: 20, signals: [layer.mu_x, mu.out, layer.up, up.up]}
+)yaml");
+  REQUIRE(r.stats.completed);
+  double worst = 0, moved = 0;
+  auto compare = [&](const std::string& a, const std::string& b) {
+    const auto &ca = r.log.column(a), &cb = r.log.column(b);
+    for (std::size_t k = 0; k < ca.size(); ++k) {
+      worst = std::max(worst, std::abs(ca[k] - cb[k]));
+      moved = std::max(moved, std::abs(ca[k] - ca[0]));
+    }
+  };
+  for (int i = 0; i < 4; ++i)
+    compare("layer.mu_x[" + std::to_string(i) + "]", "mu.out[" + std::to_string(i) + "]");
+  for (int i = 0; i < 2; ++i)
+    compare("layer.up[" + std::to_string(i) + "]", "up.up[" + std::to_string(i) + "]");
+  CHECK(worst < 1e-8);  // the same ODE: rounding apart (the linear one: 2e-15)
+  CHECK(moved > 0.5);
+}
