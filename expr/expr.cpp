@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <iterator>
 
 #include "engine/suggest.hpp"
 
@@ -46,7 +47,7 @@ struct Local {
   double v, pa, pb;
 };
 
-inline double apply(Op op, double a, double b, double c) {
+[[gnu::always_inline]] inline double apply(Op op, double a, double b, double c) {
   switch (op) {
     case Op::add: return a + b;
     case Op::sub: return a - b;
@@ -70,16 +71,20 @@ inline double apply(Op op, double a, double b, double c) {
     case Op::atan2: return std::atan2(a, b);
     case Op::min: return a <= b ? a : b;
     case Op::max: return a >= b ? a : b;
+    case Op::sincos: return std::sin(a);  // its first result; the tape stores both
   }
   return 0.0;
 }
 
-inline Local differentiate(Op op, double a, double b, double c) {
+[[gnu::always_inline]] inline Local differentiate(Op op, double a, double b, double c) {
   switch (op) {
     case Op::add: return {a + b, 1.0, 1.0};
     case Op::sub: return {a - b, 1.0, -1.0};
     case Op::mul: return {a * b, b, a};
-    case Op::div: return {a / b, 1.0 / b, -a / (b * b)};
+    case Op::div: {
+      const double v = a / b, inv = 1.0 / b;
+      return {v, inv, -v * inv};
+    }
     case Op::neg: return {-a, -1.0, 0.0};
     case Op::square: return {a * a, 2.0 * a, 0.0};
     case Op::pow_const: return {std::pow(a, c), c * std::pow(a, c - 1.0), 0.0};
@@ -117,6 +122,10 @@ inline Local differentiate(Op op, double a, double b, double c) {
     }
     case Op::min: return a <= b ? Local{a, 1.0, 0.0} : Local{b, 0.0, 1.0};
     case Op::max: return a >= b ? Local{a, 1.0, 0.0} : Local{b, 0.0, 1.0};
+    case Op::sincos: {  // sin a, d sin = cos a, d cos = -sin a (pb: the cos slot's partial)
+      const double s = std::sin(a), co = std::cos(a);
+      return {s, co, -s};
+    }
   }
   return {0.0, 0.0, 0.0};
 }
@@ -493,28 +502,94 @@ Program Program::compile(const std::vector<std::string>& expressions, const Symb
   };
   for (std::size_t i = 0; i < c.tape.size(); ++i) {
     const auto& t = c.tape[i];
-    Instruction ins{t.op, slot(t.a, fixed[i].a), 0, t.c};
+    Instruction ins{t.op, slot(t.a, fixed[i].a), 0, t.c, base_tape + static_cast<int>(i)};
     ins.b = unary(t.op) ? ins.a : slot(t.b, fixed[i].b);
     p.tape_.push_back(ins);
   }
+  p.slots_ = base_tape + static_cast<int>(p.tape_.size());
   for (std::size_t r = 0; r < roots.size(); ++r) p.roots_.push_back(slot(roots[r], root_const[r]));
+  p.fuse_sin_cos();
+  p.build_tangent_program();
   return p;
+}
+
+// sin(x) and cos(x) of the same slot (a rotation: v cos(h), v sin(h)) become one
+// sincos at the first of the two: libm computes both for the price of about one.
+void Program::fuse_sin_cos() {
+  for (std::size_t i = 0; i < tape_.size(); ++i) {
+    Instruction& first = tape_[i];
+    if (first.op != Op::sin && first.op != Op::cos) continue;
+    const Op other = first.op == Op::sin ? Op::cos : Op::sin;
+    for (std::size_t j = i + 1; j < tape_.size(); ++j) {
+      if (tape_[j].op != other || tape_[j].a != first.a) continue;
+      const int sin_slot = first.op == Op::sin ? first.out : tape_[j].out;
+      const int cos_slot = first.op == Op::sin ? tape_[j].out : first.out;
+      first.op = Op::sincos;
+      first.out = sin_slot;
+      first.out2 = cos_slot;
+      tape_.erase(tape_.begin() + static_cast<std::ptrdiff_t>(j));
+      break;
+    }
+  }
+}
+
+// Which inputs each slot depends on (sorted), and for each instruction the
+// chain-rule updates of its tangent entries: the tangents are as sparse as the
+// expressions (a slot of one input has one entry, not inputs()).
+void Program::build_tangent_program() {
+  std::vector<std::vector<int>> deps(static_cast<std::size_t>(slots_));
+  for (int i = 0; i < inputs_; ++i) deps[static_cast<std::size_t>(i)] = {i};
+  for (const Instruction& ins : tape_) {
+    const auto& da = deps[static_cast<std::size_t>(ins.a)];
+    const auto& db = deps[static_cast<std::size_t>(ins.b)];
+    auto& ds = deps[static_cast<std::size_t>(ins.out)];
+    std::set_union(da.begin(), da.end(), db.begin(), db.end(), std::back_inserter(ds));
+    if (ins.op == Op::sincos) deps[static_cast<std::size_t>(ins.out2)] = da;
+  }
+  dep_begin_.assign(1, 0);
+  for (const auto& d : deps) {
+    deps_.insert(deps_.end(), d.begin(), d.end());
+    dep_begin_.push_back(static_cast<int>(deps_.size()));
+  }
+  // Entry (slot s, input k) of the tangent array, or 0 (the zero entry).
+  const auto entry = [&](int s, int k) {
+    const auto begin = deps_.begin() + dep_begin_[static_cast<std::size_t>(s)];
+    const auto end = deps_.begin() + dep_begin_[static_cast<std::size_t>(s) + 1];
+    const auto it = std::lower_bound(begin, end, k);
+    return it != end && *it == k ? 1 + static_cast<int>(it - deps_.begin()) : 0;
+  };
+  chain_begin_.assign(1, 0);
+  for (const Instruction& ins : tape_) {
+    for (int k : deps[static_cast<std::size_t>(ins.out)])
+      chain_.push_back({entry(ins.out, k), entry(ins.a, k), unary(ins.op) ? 0 : entry(ins.b, k)});
+    if (ins.op == Op::sincos)  // d cos = pb d a: the operand's entry on the b side
+      for (int k : deps[static_cast<std::size_t>(ins.out2)])
+        chain_.push_back({entry(ins.out2, k), 0, entry(ins.a, k)});
+    chain_begin_.push_back(static_cast<int>(chain_.size()));
+  }
 }
 
 Evaluator::Evaluator(std::shared_ptr<const Program> program)
     : program_(std::move(program)),
       values_(static_cast<std::size_t>(program_->slots()), 0.0),
-      tangents_(Eigen::MatrixXd::Zero(program_->inputs(), program_->slots())) {
+      tangents_(program_->deps_.size() + 1, 0.0) {
   const Program& p = *program_;
-  for (int i = 0; i < p.inputs_; ++i) tangents_(i, i) = 1.0;  // d input / d input = I
+  for (int i = 0; i < p.inputs_; ++i) tangents_[1 + static_cast<std::size_t>(i)] = 1.0;  // d input / d input
   std::copy(p.constants_.begin(), p.constants_.end(), values_.begin() + p.inputs_);
 }
 
 void Evaluator::run_values() {
   const Program& p = *program_;
   double* v = values_.data();
-  double* out = v + p.inputs_ + p.constants_.size();
-  for (const Instruction& ins : p.tape_) *out++ = apply(ins.op, v[ins.a], v[ins.b], ins.c);
+  for (const Instruction& ins : p.tape_) {
+    if (ins.op == Op::sincos) {
+      const double a = v[ins.a];
+      v[ins.out] = std::sin(a);  // the compiler calls sincos once for the two
+      v[ins.out2] = std::cos(a);
+      continue;
+    }
+    v[ins.out] = apply(ins.op, v[ins.a], v[ins.b], ins.c);
+  }
 }
 
 void Evaluator::values(double* out) {
@@ -525,28 +600,29 @@ void Evaluator::values(double* out) {
 
 void Evaluator::jacobian(double* out, double* J, int ld) {
   const Program& p = *program_;
-  const int n = p.inputs_;
   double* v = values_.data();
   double* T = tangents_.data();
-  int s = p.inputs_ + static_cast<int>(p.constants_.size());
+  const Program::Chain* chain = p.chain_.data();
+  const int* chain_end = p.chain_begin_.data() + 1;
   for (const Instruction& ins : p.tape_) {
     const Local l = differentiate(ins.op, v[ins.a], v[ins.b], ins.c);
-    v[s] = l.v;
-    const double* ta = T + static_cast<std::ptrdiff_t>(ins.a) * n;
-    const double* tb = T + static_cast<std::ptrdiff_t>(ins.b) * n;
-    double* ts = T + static_cast<std::ptrdiff_t>(s) * n;
-    if (l.pb == 0.0)  // chain rule: d s = pa d a + pb d b
-      for (int k = 0; k < n; ++k) ts[k] = l.pa * ta[k];
-    else
-      for (int k = 0; k < n; ++k) ts[k] = l.pa * ta[k] + l.pb * tb[k];
-    ++s;
+    v[ins.out] = l.v;
+    if (ins.op == Op::sincos) v[ins.out2] = l.pa;  // cos a
+    // chain rule on the entries the slot has: d s = pa d a + pb d b (T[0] = 0)
+    for (const Program::Chain* e_end = p.chain_.data() + *chain_end++; chain < e_end; ++chain)
+      T[chain->dst] = l.pa * T[chain->a] + l.pb * T[chain->b];
   }
-  const int m = p.outputs();
+  const int m = p.outputs(), n = p.inputs_;
+  if (ld == m)  // zero J at once (one contiguous block), then write each output's entries
+    std::fill_n(J, static_cast<std::ptrdiff_t>(m) * n, 0.0);
+  else
+    for (int k = 0; k < n; ++k) std::fill_n(J + static_cast<std::ptrdiff_t>(k) * ld, m, 0.0);
   for (int r = 0; r < m; ++r) {
     const int root = p.roots_[static_cast<std::size_t>(r)];
     out[r] = v[root];
-    const double* t = T + static_cast<std::ptrdiff_t>(root) * n;
-    for (int k = 0; k < n; ++k) J[r + static_cast<std::ptrdiff_t>(k) * ld] = t[k];
+    for (int d = p.dep_begin_[static_cast<std::size_t>(root)];
+         d < p.dep_begin_[static_cast<std::size_t>(root) + 1]; ++d)
+      J[r + static_cast<std::ptrdiff_t>(p.deps_[static_cast<std::size_t>(d)]) * ld] = T[1 + d];
   }
 }
 

@@ -56,15 +56,18 @@ class ParseError : public std::runtime_error {
 /// The names a function call may use (for suggestions and docs).
 const std::vector<std::string>& function_names();
 
-/// One step of the tape: slot `out` = op(slot a, slot b).
+/// One step of the tape: slot `out` = op(slot a, slot b). `sincos` (sin and cos of
+/// one operand, fused at compile time: one call computes both) also writes slot `out2`.
 struct Instruction {
   enum class Op : unsigned char {
     add, sub, mul, div, neg, square, pow_const, pow, sin, cos, tan, asin, acos, atan,
-    exp, log, sqrt, tanh, abs, atan2, min, max
+    exp, log, sqrt, tanh, abs, atan2, min, max, sincos
   };
   Op op;
   int a = 0, b = 0;
   double c = 0.0;  ///< the exponent of pow_const
+  int out = 0;     ///< the slot written (sincos: its sin)
+  int out2 = -1;   ///< sincos only: the slot of its cos
 };
 
 /// Compiled expressions. The slot vector is [flat inputs | constants | one slot
@@ -81,7 +84,7 @@ class Program {
 
   int inputs() const { return inputs_; }    ///< length of the flat input vector
   int outputs() const { return static_cast<int>(roots_.size()); }
-  int slots() const { return static_cast<int>(constants_.size()) + inputs_ + tape_size(); }
+  int slots() const { return slots_; }
   int tape_size() const { return static_cast<int>(tape_.size()); }
   /// Offset of variable v in the flat input vector.
   int offset(int v) const { return offsets_.at(static_cast<std::size_t>(v)); }
@@ -91,12 +94,25 @@ class Program {
  private:
   friend class Evaluator;
   friend struct Compiler;
-  int inputs_ = 0;
+  void fuse_sin_cos();
+  int inputs_ = 0, slots_ = 0;
   std::vector<int> offsets_;
   std::vector<double> constants_;  ///< slots inputs_ .. inputs_ + constants_.size() - 1
   std::vector<Instruction> tape_;
   std::vector<int> roots_;
   std::vector<std::vector<bool>> uses_;  ///< [output][variable]
+  // Sparse forward mode: slot s depends on the inputs deps_[dep_begin_[s] .. dep_begin_[s+1]),
+  // and its tangent d slot / d those inputs sits at the same positions + 1 of the
+  // evaluator's tangent array (position 0 holds a constant 0). Instruction i updates
+  // the entries chain_[chain_begin_[i] .. chain_begin_[i+1]): T[dst] = pa T[a] + pb T[b],
+  // with a or b the zero entry where the operand does not depend on that input.
+  struct Chain {
+    int dst, a, b;
+  };
+  void build_tangent_program();
+  std::vector<int> dep_begin_, deps_;
+  std::vector<int> chain_begin_;
+  std::vector<Chain> chain_;
 };
 
 /// Evaluates a Program. Sized once: evaluation does not allocate.
@@ -115,8 +131,8 @@ class Evaluator {
  private:
   void run_values();
   std::shared_ptr<const Program> program_;
-  std::vector<double> values_;  ///< every slot
-  Eigen::MatrixXd tangents_;    ///< inputs() x slots(): column s = d slot s / d input
+  std::vector<double> values_;    ///< every slot
+  std::vector<double> tangents_;  ///< [0, then each slot's d slot / d its inputs] (sparse)
 };
 
 }  // namespace aidrive::expr

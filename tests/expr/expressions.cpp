@@ -135,6 +135,39 @@ TEST_CASE("parameters and constant subexpressions are folded out of the tape, re
   CHECK(compile({"x[0] * cos(x[2])", "x[1] * cos(x[2])", "cos(x[2])"})->tape_size() == 3);
 }
 
+TEST_CASE("sin and cos of one operand are one instruction, with the values and Jacobians of both",
+          "[expr]") {
+  // cos first, a use of it before the sin, then the sin: fused at the cos (sincos).
+  const std::vector<std::string> e = {"x[0] * cos(x[2] + u[0])", "x[1] - cos(x[2] + u[0])",
+                                      "x[0] * sin(x[2] + u[0])", "u[1]"};
+  const auto p = compile(e);
+  // add, cos, mul, sub, sin, mul -> add, sincos, mul, sub, mul
+  CHECK(p->tape_size() == 5);
+  CHECK(compile({"cos(x[1])", "tan(x[1])", "sin(x[2])"})->tape_size() == 3);  // nothing to fuse
+  Evaluator ev(p);
+  const double z[6] = {0.7, -0.3, 0.4, 0.25, -1.2, 0.0};
+  std::copy(z, z + 6, ev.input());
+  const int ld = 6;  // a leading dimension larger than the outputs
+  Eigen::MatrixXd J = Eigen::MatrixXd::Constant(ld, 6, std::nan(""));
+  double y[4];
+  ev.jacobian(y, J.data(), ld);
+  const double a = z[2] + z[3], c = std::cos(a), s = std::sin(a);
+  CHECK(y[0] == z[0] * c);
+  CHECK(y[1] == z[1] - c);
+  CHECK(y[2] == z[0] * s);
+  CHECK(y[3] == z[4]);
+  Eigen::MatrixXd expect = Eigen::MatrixXd::Zero(4, 6);  // d/d[x0 x1 x2 u0 u1 t]
+  expect.row(0) << c, 0, -z[0] * s, -z[0] * s, 0, 0;
+  expect.row(1) << 0, 1, s, s, 0, 0;
+  expect.row(2) << s, 0, z[0] * c, z[0] * c, 0, 0;
+  expect.row(3) << 0, 0, 0, 0, 1, 0;
+  CHECK((J.topRows(4) - expect).cwiseAbs().maxCoeff() < 1e-15);
+  CHECK(J.bottomRows(2).array().isNaN().all());  // rows past the outputs are not written
+  double v[4];
+  ev.values(v);
+  for (int r = 0; r < 4; ++r) CHECK(v[r] == y[r]);
+}
+
 TEST_CASE("parse errors name the position in the expression", "[expr]") {
   struct Case {
     std::string expression;
