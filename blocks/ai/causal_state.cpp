@@ -132,8 +132,13 @@ BlockDoc causal_state_doc() {
       "child's message up weighted by its own c (eq. 5.4, 6.1); one layer feeds several";
   doc.params = model_param_docs({"n_x", "order", "n_v", "G_v", "G_v_kinematics", "g_v", "r", "b",
                                  "alpha", "pi_v", "sigma_v", "kappa_v", "mu_v0", "rate"});
-  for (auto& d : doc.params)
+  for (auto& d : doc.params) {
     if (d.name == "n_x") d.doc = "number of hidden states mu_x of the layer above";
+    if (d.name == "n_v") {
+      d.fallback = "rows of G_v, or the number of g_v expressions";
+      d.doc = "number of causal states mu_v (one of n_v, G_v, G_v_kinematics, g_v is required)";
+    }
+  }
   doc.params.push_back(
       {"children", "1",
        "the layers below: a number k (each takes all of mu_v^(0)) or one row of indices into "
