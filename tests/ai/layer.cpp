@@ -273,7 +273,16 @@ TEST_CASE("a continuous layer's Jacobian matches central differences, bounds inc
                         {"kappa_a", num(3)},
                         {"a_min", num(-1)},
                         {"a_max", num(1)}});
-  for (Layer* l : {&top, &bottom}) {
+  // A layer feeding causal_state blocks: their gradient comes in on `causes`.
+  Layer fed = layer({{"n_x", num(3)},
+                     {"order", num(2)},
+                     {"tau", num(0.4)},
+                     {"n_y", num(1)},
+                     {"G_y", mat(Eigen::RowVector3d(0, 0, 1))},
+                     {"kappa_x", num(1.5)},
+                     {"external_causes", Value::boolean(true)}});
+  REQUIRE(fed.input_index("causes") >= 0);
+  for (Layer* l : {&top, &bottom, &fed}) {
     REQUIRE(l->has_jacobian());
     std::vector<int> sizes;  // a layer declares every output size
     for (const auto& p : l->outputs()) sizes.push_back(p.size);
