@@ -32,7 +32,7 @@ JackalRun pivot() {
 }
 
 // The largest difference between two logs' common columns, relative to 1 + |reference|.
-double largest_difference(const MemoryLog& a, const MemoryLog& reference) {
+double largest_pointwise_difference(const MemoryLog& a, const MemoryLog& reference) {
   REQUIRE(a.rows() == reference.rows());
   double worst = 0;
   for (const auto& c : reference.columns()) {
@@ -53,7 +53,7 @@ TEST_CASE("jackal_sim with its friction terms off logs what the model before the
     INFO(file);
     const MemoryLog reference = read_csv_log(source_path(file));
     const RunResult now = run_yaml(jackal_yaml(run));
-    CHECK(largest_difference(now.log, reference) <= 1e-12);
+    CHECK(largest_pointwise_difference(now.log, reference) <= 1e-12);
   }
 }
 
@@ -64,6 +64,6 @@ TEST_CASE("jackal_sim: each friction term, switched on, changes the drive", "[pl
     INFO(term);
     JackalRun r = turn();
     r.plant_extra = term;
-    CHECK(largest_difference(run_yaml(jackal_yaml(r)).log, reference) > 1e-4);
+    CHECK(largest_pointwise_difference(run_yaml(jackal_yaml(r)).log, reference) > 1e-4);
   }
 }
