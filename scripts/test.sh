@@ -55,9 +55,10 @@ if [ "${AIDRIVE_SANITIZERS:-1}" != 0 ]; then
   # test_thesis: its tests run the shipped thesis diagrams for seconds to check the
   # thesis' numbers; the same blocks, solvers and diagrams run here under the blocks',
   # layers', plant's, solvers' and stability tests, and under ASan the thesis tests took
-  # ~2 min of this stage (build and run) that CI's 30 minutes no longer have.
+  # ~2 min of this stage (build and run) that CI's 30 minutes no longer have; nor
+  # test_slurm, whose one ctest (the cluster) runs in stage 1 only (see below).
   mapfile -t targets < <(cmake --build build-asan --target help |
-    sed -n 's/^\.\.\. \(aidrive\|test_[a-z_]*\)$/\1/p' | grep -vx test_thesis)
+    sed -n 's/^\.\.\. \(aidrive\|test_[a-z_]*\)$/\1/p' | grep -vxE "test_(thesis|slurm)")
   cmake --build build-asan -j"$jobs" --target "${targets[@]}"
   # Leaks, heap errors and undefined behaviour all abort the test with a report.
   # The mutation check is left to stage 1: it reruns the same tests with faults put
