@@ -80,11 +80,16 @@ if(AIDRIVE_SBATCH AND AIDRIVE_SLURMCTLD)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/with_cluster.sh ${PROJECT_SOURCE_DIR} 240
                    $<TARGET_FILE:test_slurm>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties("${slurm_test}" PROPERTIES TIMEOUT 300 LABELS slurm SKIP_RETURN_CODE 77)
+  # PROCESSORS 2: the cluster runs two tasks at once (one per core), so ctest -j2 runs
+  # nothing beside it (the ROS stop-path tests' 1 s master timeouts missed under that load).
+  set_tests_properties("${slurm_test}" PROPERTIES TIMEOUT 300 LABELS slurm SKIP_RETURN_CODE 77
+                       PROCESSORS 2)
   set(slurm_local "slurm: slurm-local.sh keeps a running cluster on a second start, restarts from a stale directory, listens on loopback only and stop ends every process")
   add_test(NAME "${slurm_local}"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/local_cluster.sh ${PROJECT_SOURCE_DIR})
   set_tests_properties("${slurm_local}" PROPERTIES TIMEOUT 120 LABELS slurm SKIP_RETURN_CODE 77)
+elseif(AIDRIVE_REQUIRE_ALL AND NOT AIDRIVE_SANITIZE)
+  message(FATAL_ERROR "aidrive: AIDRIVE_REQUIRE_ALL=ON needs SLURM (slurm-wlm: sbatch, slurmctld) for the slurm: tests")
 else()
   message(STATUS "SLURM (sbatch, slurmctld) not found: the slurm: test is left out")
 endif()
