@@ -9,12 +9,8 @@ namespace aidrive {
 namespace {
 
 LayerModel parse(const Params& p) {
-  LayerModel m;
-  m.n_x = parse_count(p, "n_x");
-  m.order = parse_order(p);
-  m.n_v = parse_map(p, "n_v", "g_v", "G_v", m.n_x, m.G_v, m.g_v);
-  p.require(m.n_v > 0, "n_v", "give n_v, G_v, G_v_kinematics or g_v");
-  m.pi_v = parse_precision(p, "pi_v", "sigma_v", m.n_v, m.order);
+  LayerModel m = parse_model_base(p);
+  parse_causal(p, m, true, true);
   m.kappa_v = p.number("kappa_v", 1.0);
   p.require(m.kappa_v >= 0, "kappa_v", "must not be negative");
   m.mu_v0 = generalized_initial(p, "mu_v0", m.n_v, m.order);

@@ -4,16 +4,10 @@ namespace aidrive {
 
 namespace {
 LayerModel parse(const Params& p) {
-  LayerModel m;
-  m.n_x = parse_count(p, "n_x");
-  m.order = parse_order(p);
-  m.f = parse_dynamics(p, m.n_x);
-  m.tau = parse_tau(p);
-  m.pi_x = parse_precision(p, "pi_x", "sigma_x", m.n_x, m.order);
-  m.n_y = parse_map(p, "n_y", "g_y", "G_y", m.n_x, m.G_y, m.g_y);
-  if (m.n_y > 0) m.pi_y = parse_precision(p, "pi_y", "sigma_y", m.n_y, m.order);
-  m.n_v = parse_map(p, "n_v", "g_v", "G_v", m.n_x, m.G_v, m.g_v);
-  if (m.n_v > 0) m.pi_v = parse_precision(p, "pi_v", "sigma_v", m.n_v, m.order);
+  LayerModel m = parse_model_base(p);
+  parse_flow(p, m, true);
+  parse_sensory(p, m, true, false);
+  parse_causal(p, m, true, false);
   return m;
 }
 }  // namespace

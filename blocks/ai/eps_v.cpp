@@ -4,12 +4,8 @@ namespace aidrive {
 
 namespace {
 LayerModel parse(const Params& p) {
-  LayerModel m;
-  m.n_x = parse_count(p, "n_x");
-  m.order = parse_order(p);
-  m.n_v = parse_map(p, "n_v", "g_v", "G_v", m.n_x, m.G_v, m.g_v);
-  p.require(m.n_v > 0, "n_v", "give n_v, G_v, G_v_kinematics or g_v");
-  m.pi_v = Eigen::VectorXd::Ones(m.len(m.n_v));  // the errors only: no weighting
+  LayerModel m = parse_model_base(p);
+  parse_causal(p, m, false, true);  // the errors only: no weighting
   return m;
 }
 }  // namespace

@@ -4,12 +4,8 @@ namespace aidrive {
 
 namespace {
 LayerModel parse(const Params& p) {
-  LayerModel m;
-  m.n_x = parse_count(p, "n_x");
-  m.order = parse_order(p);
-  m.f = parse_dynamics(p, m.n_x);
-  m.tau = parse_tau(p);
-  m.pi_x = Eigen::VectorXd::Ones(m.len(m.n_x));  // the errors only: no weighting
+  LayerModel m = parse_model_base(p);
+  parse_flow(p, m, false);  // the errors only: no weighting
   return m;
 }
 }  // namespace

@@ -4,12 +4,8 @@ namespace aidrive {
 
 namespace {
 LayerModel parse(const Params& p) {
-  LayerModel m;
-  m.n_x = parse_count(p, "n_x");
-  m.order = parse_order(p);
-  m.n_y = parse_map(p, "n_y", "g_y", "G_y", m.n_x, m.G_y, m.g_y);
-  p.require(m.n_y > 0, "n_y", "give n_y, G_y, G_y_kinematics or g_y");
-  m.pi_y = Eigen::VectorXd::Ones(m.len(m.n_y));  // the errors only: no weighting
+  LayerModel m = parse_model_base(p);
+  parse_sensory(p, m, false, true);  // the errors only: no weighting
   return m;
 }
 }  // namespace

@@ -260,6 +260,36 @@ std::shared_ptr<const expr::Program> parse_dynamics(const Params& p, int n_x) {
   return f;
 }
 
+LayerModel parse_model_base(const Params& p) {
+  LayerModel m;
+  m.n_x = parse_count(p, "n_x");
+  m.order = parse_order(p);
+  return m;
+}
+
+void parse_flow(const Params& p, LayerModel& m, bool weighted) {
+  m.f = parse_dynamics(p, m.n_x);  // f(mu, eta) replaces the attractor (eta - mu)/tau
+  m.tau = parse_tau(p);
+  m.pi_x = weighted ? parse_precision(p, "pi_x", "sigma_x", m.n_x, m.order)
+                    : Eigen::VectorXd::Ones(m.len(m.n_x));
+}
+
+void parse_sensory(const Params& p, LayerModel& m, bool weighted, bool required) {
+  m.n_y = parse_map(p, "n_y", "g_y", "G_y", m.n_x, m.G_y, m.g_y);  // eq. 2.2
+  if (required) p.require(m.n_y > 0, "n_y", "give n_y, G_y, G_y_kinematics or g_y");
+  if (m.n_y > 0)
+    m.pi_y = weighted ? parse_precision(p, "pi_y", "sigma_y", m.n_y, m.order)
+                      : Eigen::VectorXd::Ones(m.len(m.n_y));
+}
+
+void parse_causal(const Params& p, LayerModel& m, bool weighted, bool required) {
+  m.n_v = parse_map(p, "n_v", "g_v", "G_v", m.n_x, m.G_v, m.g_v);  // eq. 5.2
+  if (required) p.require(m.n_v > 0, "n_v", "give n_v, G_v, G_v_kinematics or g_v");
+  if (m.n_v > 0)
+    m.pi_v = weighted ? parse_precision(p, "pi_v", "sigma_v", m.n_v, m.order)
+                      : Eigen::VectorXd::Ones(m.len(m.n_v));
+}
+
 LayerModel parse_layer_model(const Params& p) {
   LayerModel m;
   m.n_x = parse_count(p, "n_x");

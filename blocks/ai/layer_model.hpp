@@ -50,6 +50,16 @@ struct LayerModel {
 LayerModel parse_layer_model(const Params& p);
 
 // Pieces of the parsing, for blocks that need only part of a model.
+/// `n_x` and `order`, what every part rests on.
+LayerModel parse_model_base(const Params& p);
+/// The flow: `f` or `tau`, with pi_x from `pi_x`/`sigma_x` if `weighted`, else ones
+/// (a block that gives the errors only).
+void parse_flow(const Params& p, LayerModel& m, bool weighted);
+/// The sensory map (`n_y` with `G_y`, `G_y_kinematics` or `g_y`) and, if it is given,
+/// pi_y as parse_flow's pi_x; `required`: its absence is an error.
+void parse_sensory(const Params& p, LayerModel& m, bool weighted, bool required);
+/// The causal map (`n_v` with `G_v`, `G_v_kinematics` or `g_v`) and pi_v, as parse_sensory.
+void parse_causal(const Params& p, LayerModel& m, bool weighted, bool required);
 int parse_count(const Params& p, const std::string& name);  ///< integer >= 1
 int parse_order(const Params& p);                           ///< `order`, 0..6
 double parse_tau(const Params& p);                          ///< `tau` > 0, default 1
