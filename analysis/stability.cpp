@@ -178,7 +178,62 @@ void sampled_linearisation(Simulator& sim, std::int64_t period_ticks, const Stab
   sim.restore(start);
 }
 
+// The kept block of A (rows and columns `kept`).
+Eigen::MatrixXd kept_block(const Eigen::MatrixXd& A, const std::vector<int>& kept) {
+  const auto k = static_cast<Eigen::Index>(kept.size());
+  Eigen::MatrixXd B(k, k);
+  for (Eigen::Index i = 0; i < k; ++i)
+    for (Eigen::Index j = 0; j < k; ++j) B(i, j) = A(kept[i], kept[j]);
+  return B;
+}
+
+// Removes the structurally neutral states and takes the largest growth rate of the rest.
+// The tolerance is the finite differences' noise floor: about 1e-10 (the analysis'
+// rtol) over perturbations of 1e-6, in coordinates scaled per state, under an
+// error-controlled solver (its step sizes react to any perturbation); fixed-step
+// solvers and the Jacobian of continuous diagrams are exact to rounding.
+void without_neutral(const Eigen::MatrixXd& A, const std::vector<std::string>& names,
+                     const StabilityOptions& o, bool error_controlled, StabilityResult& r) {
+  const double tolerance = r.period > 0 && error_controlled ? o.neutral_column_tolerance_adaptive
+                                                            : o.neutral_column_tolerance;
+  const std::vector<int> neutral = structurally_neutral_states(A, r.period, tolerance);
+  std::vector<bool> removed(static_cast<std::size_t>(A.rows()), false);
+  for (int j : neutral) removed[j] = true, r.neutral_states.push_back(names[j]);
+  std::vector<int> kept;
+  for (int j = 0; j < A.rows(); ++j)
+    if (!removed[j]) kept.push_back(j);
+  const std::vector<StabilityMode> rest = modes_of(kept_block(A, kept), r.period, names, 0);
+  r.growth_rate_without_neutral = rest.empty() ? -std::numeric_limits<double>::infinity()
+                                               : rest.front().growth_rate;
+}
+
 }  // namespace
+
+std::vector<int> structurally_neutral_states(const Eigen::MatrixXd& A, double period,
+                                             double tolerance) {
+  const double identity = period > 0 ? 1.0 : 0.0;
+  std::vector<bool> kept(static_cast<std::size_t>(A.rows()), true);
+  std::vector<int> removed;
+  // A column that reads as an integrator nothing else reads: |A_jj - identity| and
+  // every |A_ij| of a state still kept within the tolerance.
+  auto neutral = [&](Eigen::Index j) {
+    if (std::abs(A(j, j) - identity) > tolerance) return false;
+    for (Eigen::Index i = 0; i < A.rows(); ++i)
+      if (i != j && kept[static_cast<std::size_t>(i)] && std::abs(A(i, j)) > tolerance)
+        return false;
+    return true;
+  };
+  for (bool again = true; again;) {  // removing one may free another (the heading after x, y)
+    again = false;
+    for (Eigen::Index j = 0; j < A.rows(); ++j)
+      if (kept[static_cast<std::size_t>(j)] && neutral(j)) {
+        kept[static_cast<std::size_t>(j)] = false;
+        removed.push_back(static_cast<int>(j));
+        again = true;
+      }
+  }
+  return removed;
+}
 
 StabilityResult analyse_stability(LoadedDiagram& loaded, const StabilityOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -230,6 +285,7 @@ StabilityResult analyse_stability(LoadedDiagram& loaded, const StabilityOptions&
   r.modes = modes_of(A, r.period, names, o.states_per_mode);
   r.growth_rate = r.modes.empty() ? -std::numeric_limits<double>::infinity()
                                   : r.modes.front().growth_rate;
+  without_neutral(A, names, o, !find_solver(opt.solver).fixed_step, r);
   r.stable = !(r.growth_rate > o.neutral_growth);
   for (const auto& m : r.modes) r.neutral_modes += std::abs(m.growth_rate) <= o.neutral_growth;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -312,6 +368,12 @@ std::string stability_text(const StabilityResult& r, int max_modes) {
                                      neutral)
                        : "");
   s += fmt::format("method: {} (computed in {:.2f} s)\n", method, r.seconds);
+  s += r.neutral_states.empty()
+           ? "structurally neutral states: none\n"
+           : fmt::format("without the {} structurally neutral state(s) (integrators nothing reads: "
+                         "{}): the largest growth rate is {:.6g} 1/s\n",
+                         r.neutral_states.size(), list_text(r.neutral_states, 12),
+                         r.growth_rate_without_neutral);
   if (r.fixed_point)
     s += fmt::format("operating point: a fixed point{} (largest relative drift {:.2g} 1/s)\n",
                      r.period > 0 ? " of the period map (a periodic orbit)" : "", r.drift);
@@ -359,6 +421,8 @@ std::string stability_json(const StabilityResult& r) {
                    r.fixed_point ? "true" : "false", json_number(r.drift), json_string(r.drift_state));
   s += fmt::format("  \"neutral_modes\": {},\n  \"frozen_sources\": {},\n  \"noise_off\": {},\n",
                    r.neutral_modes, json_list(r.frozen_sources), json_list(r.noise_off));
+  s += fmt::format("  \"growth_rate_without_neutral\": {},\n  \"neutral_states\": {},\n",
+                   json_number(r.growth_rate_without_neutral), json_list(r.neutral_states));
   s += fmt::format("  \"held_fixed\": {},\n  \"modes\": [", json_list(r.held_fixed));
   for (std::size_t i = 0; i < r.modes.size(); ++i) {
     const auto& m = r.modes[i];

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "engine/loader.hpp"
 
 namespace aidrive {
@@ -32,6 +34,13 @@ struct StabilityOptions {
   double neutral_growth = 1e-3;
   /// Error-controlled solvers run the perturbed trajectories at least this tight.
   double rtol = 1e-10, atol = 1e-12;
+  /// A state is structurally neutral when its column of the linearisation (scaled
+  /// per state) is that of an integrator nothing reads: every other entry below this
+  /// and its own entry within this of 0 (continuous) or 1 (multipliers).
+  double neutral_column_tolerance = 1e-6;
+  /// The same for the period map of a diagram integrated by an error-controlled
+  /// solver, whose finite differences carry its step-size control's noise.
+  double neutral_column_tolerance_adaptive = 1e-3;
   int states_per_mode = 4;  ///< the heaviest states listed per mode
 };
 
@@ -58,6 +67,13 @@ struct StabilityResult {
   std::vector<std::string> noise_off;       ///< "block.param" set to 0
   bool stable = true;         ///< no mode grows faster than options.neutral_growth
   double growth_rate = 0.0;   ///< the largest (1/s)
+  /// The largest growth rate of the states left once the structurally neutral ones
+  /// are removed (neutral_states; docs/stability.md): -inf when none is left.
+  double growth_rate_without_neutral = 0.0;
+  /// States whose column is that of an integrator nothing else reads (the plant's
+  /// pose, wheel angles), removed one after another: each carries an eigenvalue
+  /// exactly 0 (multiplier 1) that growth_rate_without_neutral leaves out.
+  std::vector<std::string> neutral_states;
   int neutral_modes = 0;      ///< |growth| <= options.neutral_growth
   /// Drift of the operating point: the largest rate of change of a state at T,
   /// relative to its magnitude max(|x|, 1) (1/s), and that state. Continuous:
@@ -77,6 +93,15 @@ StabilityResult analyse_stability(const std::string& path, const Registry& regis
 
 /// The same for an already loaded diagram (its noise as loaded).
 StabilityResult analyse_stability(LoadedDiagram& loaded, const StabilityOptions& options = {});
+
+/// Indices of the structurally neutral states of a linearisation `A` (scaled per
+/// state; `period` > 0: a monodromy matrix, else a Jacobian), in the order removed:
+/// repeatedly, a state whose column, restricted to the states still kept, is zero
+/// but for its own entry `identity` (1 for multipliers, 0 for eigenvalues), each
+/// within `tolerance`. Ordering the removed states last makes A block lower
+/// triangular, so the eigenvalues of the kept block are those of A without them.
+std::vector<int> structurally_neutral_states(const Eigen::MatrixXd& A, double period,
+                                             double tolerance);
 
 /// The report `aidrive stability` prints: verdict, operating point, the first
 /// `max_modes` modes.

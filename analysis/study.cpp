@@ -123,8 +123,12 @@ namespace {
 const std::set<std::string>& metric_kinds() {
   static const std::set<std::string> k = {"rise_time", "settling_time", "overshoot", "mean",
                                           "mean_error", "rms", "peak", "stable", "growth_rate",
-                                          "iae", "ise", "itae"};
+                                          "growth_rate_without_neutral", "iae", "ise", "itae"};
   return k;
+}
+
+bool is_growth_rate(const std::string& kind) {
+  return kind == "growth_rate" || kind == "growth_rate_without_neutral";
 }
 
 }  // namespace
@@ -141,7 +145,7 @@ MetricSpec parse_metric(const YAML::Node& m, const std::string& file) {
                                  fmt::join(metric_kinds(), ", ")),
                      at(m["kind"], file));
   if (m["at"]) spec.at = number(m["at"], file, "metric at");
-  if (spec.kind == "growth_rate") return spec;  // no signal: the whole diagram, linearised
+  if (is_growth_rate(spec.kind)) return spec;  // no signal: the whole diagram, linearised
   if (spec.kind != "stable" || m["signal"]) {  // stable: optional, default every column
     const YAML::Node sig = m["signal"];
     if (sig && sig.IsSequence() && sig.size() > 0) {
@@ -501,16 +505,18 @@ struct Tee : LogSink {
 void compute_metrics(const Study& s, const RunSpec& r, const MemoryLog& mem,
                      const Registry& registry, const StudyOptions& opt, RunOutcome& o) {
   for (const auto& m : s.metrics) {
-    if (m.kind != "growth_rate") {
+    if (!is_growth_rate(m.kind)) {
       o.values[m.name] = compute_metric(m, mem, o.ok);
       continue;
     }
-    // The largest growth rate at the operating point (docs/stability.md);
-    // none when the run to it fails.
+    // The largest growth rate at the operating point (docs/stability.md), of every
+    // mode or without the structurally neutral states; none when the run to it fails.
     StabilityOptions so;
     so.at = m.at;
     try {
-      o.values[m.name] = analyse_stability(r.diagram, registry, all_overrides(r, opt), so).growth_rate;
+      const StabilityResult sr = analyse_stability(r.diagram, registry, all_overrides(r, opt), so);
+      o.values[m.name] =
+          m.kind == "growth_rate" ? sr.growth_rate : sr.growth_rate_without_neutral;
     } catch (const RuntimeError&) {
       o.values[m.name] = std::nullopt;
     }

@@ -145,6 +145,78 @@ TEST_CASE("a two-rate loop's multipliers are those of its period map composed by
   CHECK(r.modes[0].eigenvalue.imag() == Approx(std::abs(es.eigenvalues()[0].imag())).margin(1e-6));
 }
 
+namespace {
+
+// The damped oscillator with a chain of two integrators nothing else reads: x3' = x1
+// (its "position"), x4' = x3. Both have eigenvalue 0 (a Jordan block); x3 is read by
+// x4, so it is left out only once x4 is.
+const char* const kOscillatorWithIntegrators = R"(
+diagram: oscillator_integrated
+time: {duration: 1.0}
+blocks:
+  force: {type: step, time: 0.5, before: 0, after: 1}
+  plant: {type: state_space, A: [[0, 1, 0, 0], [-4, -0.4, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0]],
+          B: [[0], [1], [0], [0]], C: [[1, 0, 0, 0]], initial: [1, 0, 0, 0]}
+wires: [force.out -> plant.in]
+)";
+
+// The discrete integrator loop x_{k+1} = (1 - k h) x_k and a discrete integrator of x
+// that nothing reads (multiplier 1).
+std::string integrator_loop_with_position(double k) {
+  return R"(
+diagram: integrator_loop_position
+time: {duration: 1.0}
+blocks:
+  x: {type: integrator, rate: 10, initial: [1]}
+  k: {type: gain, k: )" +
+         std::to_string(-k) + R"(}
+  position: {type: integrator, rate: 10, initial: [0]}
+wires: [x.out -> k.in, k.out -> x.in, x.out -> position.in]
+)";
+}
+
+}  // namespace
+
+TEST_CASE("integrators nothing reads are structurally neutral: the growth rate without them "
+          "is the oscillator's") {
+  const StabilityResult r = analyse(kOscillatorWithIntegrators, 1.0);
+  CHECK(std::abs(r.growth_rate) <= 1e-3);  // the integrators' 0 (a Jordan block)
+  CHECK(r.neutral_states == std::vector<std::string>{"plant.xc[3]", "plant.xc[2]"});
+  CHECK(r.growth_rate_without_neutral == Approx(-0.2).epsilon(1e-6));
+  CHECK(stability_text(r).find("without the 2 structurally neutral state(s)") != std::string::npos);
+  CHECK(stability_json(r).find("\"neutral_states\": [\"plant.xc[3]\", \"plant.xc[2]\"]") !=
+        std::string::npos);
+  // Without the integrators nothing is left out, and both rates are the oscillator's.
+  const StabilityResult plain = analyse(kOscillator, 1.0);
+  CHECK(plain.neutral_states.empty());
+  CHECK(plain.growth_rate_without_neutral == Approx(plain.growth_rate));
+}
+
+TEST_CASE("a sampled integrator nothing reads has the multiplier 1 and is left out: the loop's "
+          "ln(1 - k h) / h remains") {
+  const StabilityResult r = analyse(integrator_loop_with_position(5), 0.3);
+  CHECK(r.period == Approx(0.1));
+  CHECK(r.growth_rate == Approx(0.0).margin(1e-6));  // the position's multiplier 1
+  CHECK(r.neutral_states == std::vector<std::string>{"position.xd[0]"});
+  CHECK(r.growth_rate_without_neutral == Approx(std::log(0.5) / 0.1).epsilon(1e-6));
+}
+
+TEST_CASE("a state that feeds back is not neutral, even with a zero eigenvalue elsewhere") {
+  // Column j is zero but for the diagonal: neutral. Column 0 reads into 1: not, until 1 goes.
+  Eigen::MatrixXd A(3, 3);
+  A << -1, 0, 0,  //
+      2, 0, 0,    // state 1 integrates state 0; nothing reads it
+      0.5, 0, -3;
+  CHECK(structurally_neutral_states(A, 0.0, 1e-9) == std::vector<int>{1});
+  A(2, 1) = 1e-3;  // now state 2 reads state 1: nothing is neutral
+  CHECK(structurally_neutral_states(A, 0.0, 1e-9).empty());
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(2, 2);  // multipliers: the unit column
+  M(0, 0) = 0.5;
+  M(1, 0) = 0.3;
+  CHECK(structurally_neutral_states(M, 0.1, 1e-9) == std::vector<int>{1});
+  CHECK(structurally_neutral_states(M, 0.0, 1e-9).empty());  // as a Jacobian: eigenvalue 1
+}
+
 TEST_CASE("a run continued from a snapshot follows the run that was not stopped") {
   // Euler: the continuation is exact. A restored, unchanged snapshot continues the same.
   const std::string yaml = std::string(kTwoRate) + "\n";
@@ -197,7 +269,8 @@ TEST_CASE("a study's growth_rate metric is the largest growth rate of each run")
       << "\nreport: " << (dir / "R.md").string() << "\nlogs: " << (dir / "logs").string()
       << "\ndefaults: {diagram: " << (dir / "loop.yaml").string() << "}\n"
       << "runs:\n  - {name: k5}\n  - {name: k25, set: [k.k=-25]}\n"
-      << "metrics:\n  - {name: growth, kind: growth_rate, at: 0.2}\n";
+      << "metrics:\n  - {name: growth, kind: growth_rate, at: 0.2}\n"
+      << "  - {name: reduced, kind: growth_rate_without_neutral, at: 0.2}\n";
   StudyOptions opt;
   opt.figures = false;
   const auto out = run_study(load_study((dir / "study.yaml").string()), all_blocks(), opt);
@@ -206,6 +279,8 @@ TEST_CASE("a study's growth_rate metric is the largest growth rate of each run")
   CHECK(*out[0].values.at("growth") == Approx(std::log(0.5) / 0.1).epsilon(1e-6));
   REQUIRE(out[1].values.at("growth"));
   CHECK(*out[1].values.at("growth") == Approx(std::log(1.5) / 0.1).epsilon(1e-6));
+  REQUIRE(out[1].values.at("reduced"));  // nothing neutral here: the same
+  CHECK(*out[1].values.at("reduced") == Approx(std::log(1.5) / 0.1).epsilon(1e-6));
 }
 
 namespace {
