@@ -92,6 +92,11 @@ struct TuneSpec {
   std::vector<MetricSpec> metrics;
   std::vector<TuneStage> stages;
   std::vector<ComparePanel> compare;  ///< the before/after figures' panels (default: metric signals)
+  /// `experiments:` a study file whose runs the validation also runs with the start
+  /// and the tuned values (the thesis' 8 experiments), with its own metrics; empty: none.
+  std::string experiments;
+  /// Its runs to re-run (`runs:`); default every run on the first scenario's diagram.
+  std::vector<std::string> experiment_runs;
   std::string global = "crs2", local = "bobyqa";  ///< crs2 | esch | none; bobyqa | sbplx | none
   double global_share = 0.5;  ///< of each stage's budget
   unsigned seed = 1;

@@ -274,6 +274,33 @@ YAML::Node read_yaml(const std::string& path) {
   }
 }
 
+// `experiments: {study: FILE, runs: [...]}`: the study must load and name every run.
+void experiments(const YAML::Node& n, const std::string& file, TuneSpec& spec) {
+  check_keys(n, file, "experiments", {"study", "runs"});
+  spec.experiments = text(n["study"], file, "experiments study");
+  Study study;
+  try {
+    study = load_study(spec.experiments);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("experiments: {}", e.what()), at(n["study"], file));
+  }
+  const YAML::Node runs = n["runs"];
+  if (!runs) return;
+  if (!runs.IsSequence() || runs.size() == 0)
+    throw InputError("experiments: 'runs' must be a non-empty list of the study's run names",
+                     at(runs, file));
+  for (const auto& r : runs) {
+    const std::string name = text(r, file, "experiments run");
+    const bool known = std::any_of(study.runs.begin(), study.runs.end(),
+                                   [&](const RunSpec& s) { return s.name == name; });
+    if (!known)
+      throw InputError(fmt::format("experiments: study '{}' has no run '{}'", spec.experiments,
+                                   name),
+                       at(r, file));
+    spec.experiment_runs.push_back(name);
+  }
+}
+
 }  // namespace
 
 TuneSpec load_tune(const std::string& path) {
@@ -281,7 +308,8 @@ TuneSpec load_tune(const std::string& path) {
   if (!root.IsMap()) throw InputError("a tune file must be a mapping", path);
   check_keys(root, path, "tune",
              {"tune", "title", "out", "report", "figures", "intro", "seed", "optimiser", "penalty", "defaults", "parameters",
-              "scenarios", "metrics", "objective", "constraints", "budget", "stages", "compare"});
+              "scenarios", "metrics", "objective", "constraints", "budget", "stages", "compare",
+              "experiments"});
   TuneSpec spec;
   spec.path = path;
   spec.name = root["tune"] ? text(root["tune"], path, "tune") : fs::path(path).stem().string();
@@ -330,6 +358,7 @@ TuneSpec load_tune(const std::string& path) {
     throw InputError("'metrics' must be a non-empty list", at(ms ? ms : root, path));
   for (const auto& m : ms) spec.metrics.push_back(parse_metric(m, path));
   if (YAML::Node c = root["compare"]) spec.compare = panels(c, path);
+  if (YAML::Node e = root["experiments"]) experiments(e, path, spec);
   TuneStage defaults_stage;
   defaults_stage.name = spec.name;
   for (std::size_t i = 0; i < spec.parameters.size(); ++i) defaults_stage.parameters.push_back(i);

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "analysis/tune.hpp"
+#include "engine/csv_log.hpp"
 #include "engine/errors.hpp"
 
 namespace aidrive {
@@ -73,25 +74,32 @@ std::string group_slug(const std::string& text) {
   return slug;
 }
 
-// t = evaluation number over all stages; the stage's best so far.
+// The evaluation number over all stages (as t and as the x axis' column); the
+// stage's best so far. The columns' table labels the x axis "evaluations".
 std::string write_convergence(const TuneSpec& spec, const TuneResult& r, bool figures,
                               std::string& warning) {
   const std::string csv = spec.out_dir + "/convergence.csv";
   std::ofstream f(csv);
-  f << "t,tune.best_objective[0]\n";  // a log's header: the plotter's signal names
+  f << "t,tune.evaluation[0],tune.best_objective[0]\n";  // a log's header: the plotter's names
   int n = 0;
   bool positive = true;
   for (const auto& st : r.stages)
     for (double b : st.best_so_far) {
-      f << ++n << "," << fmt::format("{:.17g}", b) << "\n";
+      ++n;
+      f << n << "," << n << "," << fmt::format("{:.17g}", b) << "\n";
       positive = positive && b > 0;
     }
   f.close();
+  std::ofstream columns(columns_path(csv));
+  columns << "column,label,unit,doc\n"
+          << "tune.evaluation[0],\"evaluations (the stages one after another)\",,\n"
+          << "tune.best_objective[0],best penalised objective so far,,\n";
+  columns.close();
   if (!figures || n == 0) return "";
   fs::create_directories(spec.figures_dir);
   const std::string png = spec.figures_dir + "/" + group_slug(spec.name + "-convergence") + ".png";
   PlotPanel panel{"best penalised objective so far against evaluations (stages one after another)",
-                  {"tune.best_objective[0]"}, ""};
+                  {"tune.best_objective[0]"}, "tune.evaluation[0]"};
   panel.log_y = positive;
   try {
     plot_log(csv, {panel}, png, spec.title + ": convergence", 0);
@@ -157,6 +165,77 @@ std::vector<RunOutcome> validate(const TuneSpec& spec, const TuneResult& r,
   return run_study(study, registry, so);
 }
 
+// The runs of the `experiments:` study to re-run: those named, else every one on the
+// first scenario's diagram.
+std::vector<RunSpec> experiment_runs(const TuneSpec& spec, const Study& experiments) {
+  std::vector<RunSpec> out;
+  const fs::path tuned = fs::path(spec.scenarios.front().diagram).lexically_normal();
+  for (const auto& run : experiments.runs) {
+    const bool named = std::find(spec.experiment_runs.begin(), spec.experiment_runs.end(),
+                                 run.name) != spec.experiment_runs.end();
+    if (spec.experiment_runs.empty() ? fs::path(run.diagram).lexically_normal() == tuned : named)
+      out.push_back(run);
+  }
+  return out;
+}
+
+// The experiments study's runs with the start values and with the tuned ones (its own
+// metrics, no figures): "<run>-start", "<run>-tuned", one after the other.
+std::vector<RunOutcome> validate_experiments(const TuneSpec& spec, const Registry& registry,
+                                             const TuneOptions& opt,
+                                             const std::vector<Override>& start_sets,
+                                             const std::vector<Override>& tuned_sets,
+                                             Study& study) {
+  const Study experiments = load_study(spec.experiments);
+  study.name = spec.name + "-experiments";
+  study.title = spec.title + ": the experiments of " + spec.experiments;
+  study.path = spec.experiments;
+  study.logs_dir = spec.out_dir + "/experiments";
+  study.figures_dir = spec.out_dir + "/experiments/figures";
+  study.report = spec.out_dir + "/experiments.md";
+  study.csv = spec.out_dir + "/experiments.csv";
+  study.metrics = experiments.metrics;
+  for (const auto& run : experiment_runs(spec, experiments))
+    for (const auto* which : {&start_sets, &tuned_sets}) {
+      RunSpec r = run;
+      r.name = run.name + (which == &start_sets ? "-start" : "-tuned");
+      r.group = run.name;
+      r.figure = false;
+      r.overrides.insert(r.overrides.end(), opt.overrides.begin(), opt.overrides.end());
+      r.overrides.insert(r.overrides.end(), which->begin(), which->end());
+      study.runs.push_back(std::move(r));
+    }
+  if (study.runs.empty())
+    throw InputError(fmt::format("experiments: study '{}' has no run on diagram '{}'",
+                                 spec.experiments, spec.scenarios.front().diagram),
+                     spec.path);
+  StudyOptions so;
+  so.jobs = opt.jobs;
+  so.figures = false;
+  so.progress = [&](const std::string& line) {
+    if (opt.message && line.rfind("warning", 0) == 0) opt.message(line);
+  };
+  return run_study(study, registry, so);
+}
+
+// A table of outcomes: one row per run, one column per metric.
+void write_outcome_table(std::ostream& md, const std::vector<MetricSpec>& metrics,
+                         const std::vector<RunOutcome>& outcomes) {
+  md << "| run |";
+  for (const auto& m : metrics) md << " " << m.name << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < metrics.size(); ++i) md << "---:|";
+  md << "\n";
+  for (const auto& o : outcomes) {
+    md << "| " << o.name << (o.ok ? "" : " (**" + status(o) + "**)") << " |";
+    for (const auto& m : metrics) {
+      const auto it = o.values.find(m.name);
+      md << " " << (it == o.values.end() || !it->second ? "—" : num(*it->second)) << " |";
+    }
+    md << "\n";
+  }
+}
+
 void write_stage_section(std::ostream& md, const TuneSpec& spec, const TuneResult& r,
                          std::size_t k) {
   const TuneStage& st = spec.stages[k];
@@ -186,7 +265,9 @@ void write_stage_section(std::ostream& md, const TuneSpec& spec, const TuneResul
 }
 
 void write_report(const TuneSpec& spec, const TuneResult& r, const std::string& convergence,
-                  const std::vector<RunOutcome>& validation, bool figures_drawn,
+                  const std::vector<RunOutcome>& validation,
+                  const std::vector<MetricSpec>& experiment_metrics,
+                  const std::vector<RunOutcome>& experiments, bool figures_drawn,
                   const std::vector<Override>& tuned_sets, const std::string& path) {
   std::ofstream md(path);
   md << "<!-- generated by `aidrive tune " << spec.path << "`; edit "
@@ -221,18 +302,15 @@ void write_report(const TuneSpec& spec, const TuneResult& r, const std::string& 
   const fs::path report_dir = fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path();
   if (!convergence.empty())
     md << "\n![convergence](" << fs::relative(convergence, report_dir).string() << ")\n";
-  md << "\n## Validation: start against tuned, every scenario\n\n| run |";
-  for (const auto& m : spec.metrics) md << " " << m.name << " |";
-  md << "\n|---|";
-  for (std::size_t i = 0; i < spec.metrics.size(); ++i) md << "---:|";
-  md << "\n";
-  for (const auto& o : validation) {
-    md << "| " << o.name << (o.ok ? "" : " (**" + status(o) + "**)") << " |";
-    for (const auto& m : spec.metrics) {
-      const auto it = o.values.find(m.name);
-      md << " " << (it == o.values.end() || !it->second ? "—" : num(*it->second)) << " |";
-    }
-    md << "\n";
+  md << "\n## Validation: start against tuned, every scenario\n\n";
+  write_outcome_table(md, spec.metrics, validation);
+  if (!spec.experiments.empty()) {
+    md << fmt::format("\n## Validation: the experiments of `{}`, start against tuned\n\n"
+                      "Each run as the study defines it (its diagram's own solver, duration "
+                      "and noise), once with the start values (`-start`) and once with the "
+                      "tuned ones (`-tuned`); the study's own metrics.\n\n",
+                      spec.experiments);
+    write_outcome_table(md, experiment_metrics, experiments);
   }
   if (figures_drawn)
     for (const auto& sc : spec.scenarios) {
@@ -260,7 +338,12 @@ std::string write_tune_outputs(const TuneSpec& spec, const TuneResult& r, const 
       validate(spec, r, registry, opt, figures && warning.empty(), start, tuned, study);
   const std::string report = spec.report;
   if (!fs::path(report).parent_path().empty()) fs::create_directories(fs::path(report).parent_path());
-  write_report(spec, r, convergence, validation, figures && warning.empty(), tuned, report);
+  Study experiments;
+  std::vector<RunOutcome> experiment_outcomes;
+  if (!spec.experiments.empty())
+    experiment_outcomes = validate_experiments(spec, registry, opt, start, tuned, experiments);
+  write_report(spec, r, convergence, validation, experiments.metrics, experiment_outcomes,
+               figures && warning.empty(), tuned, report);
   return report;
 }
 

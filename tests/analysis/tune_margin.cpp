@@ -1,0 +1,86 @@
+// A stability margin as a constraint of `aidrive tune` on a diagram with a neutral
+// integrator: the discrete loop x_{k+1} = (1 - k h) x_k (h = 0.1 s) with a "position"
+// that integrates x and feeds nothing back (multiplier 1, as the Jackal's pose and
+// wheel angles). The objective (the control's peak, k) prefers a slow loop; the
+// margin growth_rate_without_neutral <= -2 1/s asks ln(1 - k h) / h <= -2, so it binds
+// at k* = (1 - e^-0.2) / h. The full growth rate stays 0, so the same margin on it
+// can never hold.
+#include <fmt/format.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "analysis/tune.hpp"
+#include "tests/support/cli_helpers.hpp"
+#include "tests/support/sim_helpers.hpp"
+
+#ifdef AIDRIVE_WITH_TUNE
+namespace fs = std::filesystem;
+using namespace aidrive;
+
+namespace {
+
+const char* const kLoop = R"(
+diagram: integrator_loop_position
+time: {duration: 1.0}
+blocks:
+  x: {type: integrator, rate: 10, initial: [1]}
+  k: {type: gain, k: -1}
+  position: {type: integrator, rate: 10, initial: [0]}
+wires: [x.out -> k.in, k.out -> x.in, x.out -> position.in]
+)";
+
+// The tune of the loop's gain -k.k in [0.5, 9] against the margin on `kind`.
+TuneSpec margin_spec(const std::string& dir, const std::string& kind) {
+  fs::create_directories(dir);
+  std::ofstream(dir + "/loop.yaml") << kLoop;
+  const std::string path = dir + "/margin.yaml";
+  std::ofstream(path) << fmt::format(
+      R"(tune: margin
+out: {out}
+seed: 2
+parameters:
+  - {{path: k.k, min: -9, max: -0.5, start: -0.5}}
+scenarios:
+  - {{name: loop, diagram: {diagram}}}
+metrics:
+  - {{name: effort, kind: peak, signal: "k.out[0]", window: [0, 1]}}
+  - {{name: growth, kind: {kind}, at: 0.3}}
+objective:
+  - {{metric: effort}}
+constraints:
+  - {{metric: growth, max: -2}}
+budget: {{evaluations: 30}}
+)",
+      fmt::arg("out", dir + "/out"), fmt::arg("diagram", dir + "/loop.yaml"),
+      fmt::arg("kind", kind));
+  TuneSpec spec = load_tune(path);
+  resolve_starts(spec, test::all_blocks(), {});
+  return spec;
+}
+
+}  // namespace
+
+TEST_CASE("a growth-rate margin without the neutral modes binds in a tune; on the full growth "
+          "rate it cannot hold",
+          "[analysis][tune]") {
+  const std::string dir = test::fresh_dir("tune_margin");
+  const double h = 0.1, k_star = (1 - std::exp(-2 * h)) / h;  // ln(1 - k h) / h = -2
+  const TuneResult r = run_tune(margin_spec(dir + "/reduced", "growth_rate_without_neutral"),
+                                test::all_blocks(), TuneOptions{});
+  CHECK(r.feasible);
+  const double k = -r.best[0];
+  INFO("tuned k " << k << ", the margin binds at " << k_star);
+  CHECK(k >= k_star * (1 - 1e-6));  // the margin holds (within the analysis' accuracy)
+  CHECK(k <= k_star * 1.02);        // and binds: the objective alone wants k = 0.5
+  const Evaluation& best = r.stages[0].best_eval;
+  CHECK(best.metrics.at("loop:growth") == Approx(-2).margin(0.05));
+
+  const TuneResult full = run_tune(margin_spec(dir + "/full", "growth_rate"), test::all_blocks(),
+                                   TuneOptions{});
+  CHECK_FALSE(full.feasible);  // the position's multiplier 1: growth rate 0 whatever k
+  CHECK(full.binding == "growth@loop<=-2");
+}
+#endif
