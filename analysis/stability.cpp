@@ -214,14 +214,18 @@ std::vector<int> structurally_neutral_states(const Eigen::MatrixXd& A, double pe
   const double identity = period > 0 ? 1.0 : 0.0;
   std::vector<bool> kept(static_cast<std::size_t>(A.rows()), true);
   std::vector<int> removed;
-  // A column that reads as an integrator nothing else reads: |A_jj - identity| and
-  // every |A_ij| of a state still kept within the tolerance.
+  // |A_jj - identity| within the tolerance, and either every |A_ij| (nothing still
+  // kept reads state j: its column) or every |A_ji| (state j reads nothing still kept:
+  // its row, as the chassis' speeds held at 0 on the box) within it.
   auto neutral = [&](Eigen::Index j) {
     if (std::abs(A(j, j) - identity) > tolerance) return false;
-    for (Eigen::Index i = 0; i < A.rows(); ++i)
-      if (i != j && kept[static_cast<std::size_t>(i)] && std::abs(A(i, j)) > tolerance)
-        return false;
-    return true;
+    bool column = true, row = true;
+    for (Eigen::Index i = 0; i < A.rows(); ++i) {
+      if (i == j || !kept[static_cast<std::size_t>(i)]) continue;
+      column = column && std::abs(A(i, j)) <= tolerance;
+      row = row && std::abs(A(j, i)) <= tolerance;
+    }
+    return column || row;
   };
   for (bool again = true; again;) {  // removing one may free another (the heading after x, y)
     again = false;

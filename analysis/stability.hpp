@@ -70,9 +70,10 @@ struct StabilityResult {
   /// The largest growth rate of the states left once the structurally neutral ones
   /// are removed (neutral_states; docs/stability.md): -inf when none is left.
   double growth_rate_without_neutral = 0.0;
-  /// States whose column is that of an integrator nothing else reads (the plant's
-  /// pose, wheel angles), removed one after another: each carries an eigenvalue
-  /// exactly 0 (multiplier 1) that growth_rate_without_neutral leaves out.
+  /// States that nothing else reads (the plant's pose, wheel angles) or that read
+  /// nothing (the chassis' speeds on the box), removed one after another: each
+  /// carries an eigenvalue exactly 0 (multiplier 1) that growth_rate_without_neutral
+  /// leaves out.
   std::vector<std::string> neutral_states;
   int neutral_modes = 0;      ///< |growth| <= options.neutral_growth
   /// Drift of the operating point: the largest rate of change of a state at T,
@@ -96,10 +97,11 @@ StabilityResult analyse_stability(LoadedDiagram& loaded, const StabilityOptions&
 
 /// Indices of the structurally neutral states of a linearisation `A` (scaled per
 /// state; `period` > 0: a monodromy matrix, else a Jacobian), in the order removed:
-/// repeatedly, a state whose column, restricted to the states still kept, is zero
-/// but for its own entry `identity` (1 for multipliers, 0 for eigenvalues), each
-/// within `tolerance`. Ordering the removed states last makes A block lower
-/// triangular, so the eigenvalues of the kept block are those of A without them.
+/// repeatedly, a state whose own entry is the identity's (1 for multipliers, 0 for
+/// eigenvalues) and whose column (nothing still kept reads it) or row (it reads
+/// nothing still kept) is otherwise zero, each entry within `tolerance`. Each removal
+/// splits the kept block block-triangularly, so the eigenvalues of what is left are
+/// those of A without the removed states' exact 1s (0s).
 std::vector<int> structurally_neutral_states(const Eigen::MatrixXd& A, double period,
                                              double tolerance);
 

@@ -12,8 +12,12 @@
 #     the wheel speeds stay below 20 rad/s (`stable`);
 #   - noise off (a 2 % band is the size of the encoder noise, docs/tuning.md), the
 #     fast solver (rosenbrock2 at 0.5 ms), 3 s runs.
-#   The growth rate of `aidrive stability` is not a constraint here: the wheel angles
-#   and the robot's pose are integrators, neutral modes at 0 1/s whatever the tuning.
+#   The stability margin (growth_rate_without_neutral: the largest growth rate once
+#   the plant's pose and wheel angles, integrators nothing reads, are left out;
+#   docs/stability.md) is reported for every scenario in the validation; it is not a
+#   constraint, because one analysis costs about as much as 20 evaluations here.
+#   The validation also re-runs the thesis' experiments of this controller
+#   (diagrams/experiments/thesis_experiments.yaml) with the start and the tuned values.
 #
 #   aidrive tune diagrams/tuning/hierarchical_tune.yaml -j2
 #
@@ -54,6 +58,7 @@ metrics:
   - {name: "w_L overshoot [%]", kind: overshoot, signal: "plant.encoders[0]", from: 1.0}
   - {name: "w_R overshoot [%]", kind: overshoot, signal: "plant.encoders[1]", from: 1.0}
   - {name: "stable", kind: stable, signal: "plant.encoders[1]", bound: 20}
+  - {name: "margin [1/s]", kind: growth_rate_without_neutral}
 objective:
   - {metric: "IAE w_L circle", scenarios: [circle-box, circle-ground]}
   - {metric: "IAE w_R circle", scenarios: [circle-box, circle-ground]}
@@ -84,6 +89,11 @@ stages:
   - name: causal states
     parameters: [top.kappa_v, top.c]
     budget: {evaluations: 450}
+experiments:
+  study: diagrams/experiments/thesis_experiments.yaml
+  runs: [h-1-pivot-box, h-2-circle-box, h-3-pivot-ground, h-4-circle-ground,
+         h-1-pivot-box-noise-free, h-2-circle-box-noise-free, h-3-pivot-ground-noise-free,
+         h-4-circle-ground-noise-free]
 compare:
   - {title: "left wheel, encoder (rad/s)", signals: ["plant.encoders[0]"]}
   - {title: "right wheel, encoder (rad/s)", signals: ["plant.encoders[1]"]}

@@ -210,6 +210,8 @@ TEST_CASE("a state that feeds back is not neutral, even with a zero eigenvalue e
   CHECK(structurally_neutral_states(A, 0.0, 1e-9) == std::vector<int>{1});
   A(2, 1) = 1e-3;  // now state 2 reads state 1: nothing is neutral
   CHECK(structurally_neutral_states(A, 0.0, 1e-9).empty());
+  A(1, 0) = 0;  // state 1 reads nothing (a constant), though state 2 reads it
+  CHECK(structurally_neutral_states(A, 0.0, 1e-9) == std::vector<int>{1});
   Eigen::MatrixXd M = Eigen::MatrixXd::Identity(2, 2);  // multipliers: the unit column
   M(0, 0) = 0.5;
   M(1, 0) = 0.3;

@@ -52,7 +52,7 @@ objective:
   - {{metric: effort}}
 constraints:
   - {{metric: growth, max: -2}}
-budget: {{evaluations: 30}}
+budget: {{evaluations: 60}}
 )",
       fmt::arg("out", dir + "/out"), fmt::arg("diagram", dir + "/loop.yaml"),
       fmt::arg("kind", kind));
