@@ -374,8 +374,8 @@ std::string stability_text(const StabilityResult& r, int max_modes) {
   s += fmt::format("method: {} (computed in {:.2f} s)\n", method, r.seconds);
   s += r.neutral_states.empty()
            ? "structurally neutral states: none\n"
-           : fmt::format("without the {} structurally neutral state(s) (integrators nothing reads: "
-                         "{}): the largest growth rate is {:.6g} 1/s\n",
+           : fmt::format("without the {} structurally neutral state(s) (nothing else reads them, or "
+                         "they read nothing: {}): the largest growth rate is {:.6g} 1/s\n",
                          r.neutral_states.size(), list_text(r.neutral_states, 12),
                          r.growth_rate_without_neutral);
   if (r.fixed_point)
