@@ -71,6 +71,27 @@ TEST_CASE("a tune file's unknown key is an error at its file:line:col with the n
   CHECK(error_of(bounds).find("a log scale needs min > 0") != std::string::npos);
 }
 
+TEST_CASE("a tune file's experiments must name a study and its runs, at file:line:col",
+          "[analysis][tune]") {
+  const std::string dir = test::fresh_dir("tune_experiments_keys");
+  const std::string study = dir + "/exp.yaml";
+  std::ofstream(study) << "study: exp\nruns:\n  - {name: a, diagram: "
+                       << test::source_path("examples/tune/first_order.yaml")
+                       << "}\nmetrics:\n  - {name: p, kind: peak, signal: \"motor.out[0]\"}\n";
+  const std::string param = "  - {path: layer.kappa_a, min: 0.001, max: 0.1}";
+  const std::string good = tune_file(
+      "tune_experiments_good", toy_body(param, "experiments: {study: " + study + ", runs: [a]}\n"));
+  CHECK(load_tune(good).experiment_runs == std::vector<std::string>{"a"});
+  const std::string unknown_run = tune_file(
+      "tune_experiments_run", toy_body(param, "experiments: {study: " + study + ", runs: [a, b]}\n"));
+  const std::string e1 = error_of(unknown_run);
+  CHECK(e1.find(unknown_run + ":11:") != std::string::npos);
+  CHECK(e1.find("has no run 'b'") != std::string::npos);
+  const std::string typo = tune_file(
+      "tune_experiments_typo", toy_body(param, "experiments: {study: " + study + ", run: [a]}\n"));
+  CHECK(error_of(typo).find("unknown experiments key 'run'") != std::string::npos);
+}
+
 TEST_CASE("tune parameters start at the diagram's values and set whole lists element-wise",
           "[analysis][tune]") {
   const std::string path =

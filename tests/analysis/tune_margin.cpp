@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "analysis/tune.hpp"
 #include "tests/support/cli_helpers.hpp"
@@ -77,6 +78,25 @@ TEST_CASE("a growth-rate margin without the neutral modes binds in a tune; on th
   CHECK(k <= k_star * 1.02);        // and binds: the objective alone wants k = 0.5
   const Evaluation& best = r.stages[0].best_eval;
   CHECK(best.metrics.at("loop:growth") == Approx(-2).margin(0.05));
+
+  // The validation re-runs the experiments study's runs on the tuned diagram, start and tuned.
+  TuneSpec with_experiments = margin_spec(dir + "/reduced", "growth_rate_without_neutral");
+  std::ofstream(dir + "/exp.yaml")
+      << "study: exp\nruns:\n  - {name: slow, diagram: " << dir << "/reduced/loop.yaml}\n"
+      << "  - {name: other, diagram: " << test::source_path("examples/tune/first_order.yaml")
+      << "}\nmetrics:\n  - {name: effort, kind: peak, signal: \"k.out[0]\", window: [0, 1]}\n";
+  with_experiments.experiments = dir + "/exp.yaml";
+  const std::string report =
+      write_tune_outputs(with_experiments, r, test::all_blocks(), TuneOptions{}, false);
+  std::ifstream in(report);
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(md.find("| slow-start | 0.5000 |") != std::string::npos);  // the start k = 0.5
+  CHECK(md.find(fmt::format("| slow-tuned | {:.4f} |", k)) != std::string::npos);
+  CHECK(md.find("other-") == std::string::npos);  // another diagram's run: not re-run
+  // The convergence figure's x axis: the evaluation number, labelled so by its columns table.
+  std::ifstream columns(with_experiments.out_dir + "/convergence.columns.csv");
+  const std::string table((std::istreambuf_iterator<char>(columns)), std::istreambuf_iterator<char>());
+  CHECK(table.find("tune.evaluation[0],\"evaluations") != std::string::npos);
 
   const TuneResult full = run_tune(margin_spec(dir + "/full", "growth_rate"), test::all_blocks(),
                                    TuneOptions{});
