@@ -92,7 +92,7 @@ void FitModel::read_base_values(const std::string& resolved) {
                                      p.name, key, index),
                          p.where);
       auto it = std::find_if(vectors_.begin(), vectors_.end(),
-                             [&](const auto& v) { return v.first == key; });
+                             [&k = key](const auto& v) { return v.first == k; });
       if (it == vectors_.end()) {
         vectors_.emplace_back(key, n.as<std::vector<double>>());
         it = vectors_.end() - 1;
