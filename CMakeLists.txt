@@ -19,7 +19,7 @@ option(AIDRIVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # with a precompiled Catch2 and Eigen reported false -Warray-bounds in libstdc++ and lost
 # <cmath> under ROS's include paths.
 option(AIDRIVE_PCH "Precompile Eigen for each library" ON)
-option(AIDRIVE_FUZZ "Build the libFuzzer target tests/fuzz (clang++ only; its own build dir)" OFF)
+option(AIDRIVE_FUZZ "Build the libFuzzer target tests/fuzz and instrument every library for it (clang++ only)" OFF)
 # CI sets this (scripts/setup.sh, scripts/test.sh): what a developer's build may skip
 # with a warning (ROS 1 missing, heap-allocation counting unavailable) is an error here,
 # so a lost dependency cannot make tests vanish while CI stays green.

@@ -4,11 +4,11 @@
 #                   their own roscore on a free loopback port and stop it by its pid;
 #                   with slurm-wlm installed, the slurm: test starts its own one-node
 #                   SLURM cluster on loopback and always stops it);
-#   2. build-asan/  the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
-#                   (without ROS, the Python package, the thesis tests and the Catch tests tagged
-#                   [no-asan], see tests/CMakeLists.txt), any report fails the test
-#                   that triggered it;
-#   3. build-fuzz/  the diagram-loader fuzzer (clang, libFuzzer) for 30 s on the
+#   2. build-san/   the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
+#                   (clang; without ROS, the Python package, the thesis tests and the Catch
+#                   tests tagged [no-asan], see tests/CMakeLists.txt), any report fails
+#                   the test that triggered it;
+#   3. build-san/   the diagram-loader fuzzer (libFuzzer, same tree) for 30 s on the
 #                   committed corpus (docs/hardening.md).
 # Arguments go to the first ctest only (e.g. -R 'engine:'). Environment:
 #   AIDRIVE_JOBS=n            parallel jobs (default: nproc)
@@ -35,31 +35,34 @@ if bad=$(for t in build/tests/test_*; do if [ -x "$t" ]; then "$t" --list-test-n
   exit 1
 fi
 
+# Stages 2 and 3 share one clang tree, build-san/: every translation unit is compiled once
+# with AddressSanitizer, UndefinedBehaviorSanitizer and libFuzzer's coverage
+# instrumentation (fuzzer-no-link), the tests link it without libFuzzer and the fuzz
+# target with it. clang compiles this tree in about 70 % of gcc's time, and the fuzz
+# stage no longer compiles the libraries a third time (docs/hardening.md).
+# -O1 -g1 without NDEBUG: assertions (Eigen's index and size checks among them) stay on.
+# No precompiled headers: they change what the compilers warn about, and only build/
+# (-O2, gcc) has been checked with them.
+san_configure() {
+  [ -f build-san/CMakeCache.txt ] ||
+    cmake -S . -B build-san -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+      -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DAIDRIVE_SANITIZE=ON -DAIDRIVE_FUZZ=ON -DAIDRIVE_PCH=OFF \
+      -DAIDRIVE_WITH_ROS=OFF -DAIDRIVE_WITH_ROS2=OFF -DAIDRIVE_WITH_PYTHON=OFF
+}
+
 if [ "${AIDRIVE_SANITIZERS:-1}" != 0 ]; then
-  stage "2/3 tests under ASan + UBSan (build-asan)"
-  # -O1 -g1 without NDEBUG: assertions (Eigen's index and size checks among them)
-  # stay on, and it compiles in about 60 % of the time of -O2 -g.
-  # No precompiled headers here nor in build-fuzz: they change what gcc and clang warn
-  # about, and only build/ (-O2, gcc) has been checked with them.
-  [ -f build-asan/CMakeCache.txt ] ||
-    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-      -DAIDRIVE_SANITIZE=ON -DAIDRIVE_PCH=OFF -DAIDRIVE_WITH_ROS=OFF -DAIDRIVE_WITH_ROS2=OFF -DAIDRIVE_WITH_PYTHON=OFF
-  # Also in a build-asan configured before the ROS 2 block or the Python package existed
-  # (the options are ON by default): the DDS and Python tests run in build/ only (an
-  # ASan-instrumented extension would need the sanitizer runtime preloaded into python3).
-  grep -q '^AIDRIVE_WITH_ROS2:BOOL=OFF' build-asan/CMakeCache.txt ||
-    cmake -S . -B build-asan -DAIDRIVE_WITH_ROS2=OFF >/dev/null
-  grep -q '^AIDRIVE_WITH_PYTHON:BOOL=OFF' build-asan/CMakeCache.txt ||
-    cmake -S . -B build-asan -DAIDRIVE_WITH_PYTHON=OFF >/dev/null
-  # The CLI and the test executables only (the benchmarks are not run here), without
-  # test_thesis: its tests run the shipped thesis diagrams for seconds to check the
-  # thesis' numbers; the same blocks, solvers and diagrams run here under the blocks',
-  # layers', plant's, solvers' and stability tests, and under ASan the thesis tests took
-  # ~2 min of this stage (build and run) that CI's 30 minutes no longer have; nor
-  # test_slurm, whose one ctest (the cluster) runs in stage 1 only (see below).
-  mapfile -t targets < <(cmake --build build-asan --target help |
-    sed -n 's/^\.\.\. \(aidrive\|test_[a-z_]*\)$/\1/p' | grep -vxE "test_(thesis|slurm)")
-  cmake --build build-asan -j"$jobs" --target "${targets[@]}"
+  stage "2/3 tests under ASan + UBSan (build-san)"
+  san_configure
+  # The CLI, the test executables and the fuzz target (the benchmarks are not run here),
+  # without test_thesis: its tests run the shipped thesis diagrams for seconds to check
+  # the thesis' numbers; the same blocks, solvers and diagrams run here under the blocks',
+  # layers', plant's, solvers' and stability tests; nor test_slurm, whose one ctest (the
+  # cluster) runs in stage 1 only (see below). ROS, ROS 2 and the Python package are left
+  # out: their libraries are not instrumented, and an instrumented extension would need
+  # the sanitizer runtime preloaded into python3.
+  mapfile -t targets < <(cmake --build build-san --target help |
+    sed -n 's/^\.\.\. \(aidrive\|fuzz_diagram\|test_[a-z_]*\)$/\1/p' | grep -vxE "test_(thesis|slurm)")
+  cmake --build build-san -j"$jobs" --target "${targets[@]}"
   # Leaks, heap errors and undefined behaviour all abort the test with a report.
   # The mutation check is left to stage 1: it reruns the same tests with faults put
   # in (each of which runs here anyway), and under ASan it took ~45 s of this stage.
@@ -67,23 +70,18 @@ if [ "${AIDRIVE_SANITIZERS:-1}" != 0 ]; then
   # memory checks, and it would start a second cluster.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" -E '^(mutation|slurm|thesis):|^test_thesis_NOT_BUILT'
+    ctest --test-dir build-san --output-on-failure -j"$jobs" -E '^(mutation|slurm|thesis):|^test_thesis_NOT_BUILT'
 fi
 
 if ((fuzz_seconds > 0)); then
-  stage "3/3 fuzzing the diagram loader for ${fuzz_seconds} s (build-fuzz)"
-  [ -f build-fuzz/CMakeCache.txt ] ||
-    cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
-      -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DAIDRIVE_FUZZ=ON -DAIDRIVE_PCH=OFF -DAIDRIVE_TESTS=OFF -DAIDRIVE_WITH_ROS=OFF \
-      -DAIDRIVE_WITH_ROS2=OFF -DAIDRIVE_WITH_PYTHON=OFF
-  grep -q '^AIDRIVE_WITH_PYTHON:BOOL=OFF' build-fuzz/CMakeCache.txt ||
-    cmake -S . -B build-fuzz -DAIDRIVE_WITH_PYTHON=OFF >/dev/null
-  cmake --build build-fuzz -j"$jobs" --target fuzz_diagram
+  stage "3/3 fuzzing the diagram loader for ${fuzz_seconds} s (build-san)"
+  san_configure
+  cmake --build build-san -j"$jobs" --target fuzz_diagram  # built by stage 2 unless skipped
   # New inputs go to a scratch directory; the committed corpus is only read.
-  # A crash, leak, timeout or out-of-memory leaves its reproducer in build-fuzz/.
+  # A crash, leak, timeout or out-of-memory leaves its reproducer in build-san/.
   scratch=$(mktemp -d)
   trap 'rm -rf "$scratch"' EXIT
-  (cd build-fuzz && ./tests/fuzz/fuzz_diagram -max_total_time="$fuzz_seconds" -timeout=10 \
+  (cd build-san && ./tests/fuzz/fuzz_diagram -max_total_time="$fuzz_seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len=8192 -dict=../tests/fuzz/diagram.dict -print_final_stats=1 \
     "$scratch" ../tests/fuzz/corpus)
 fi

@@ -1,7 +1,8 @@
 # libFuzzer target for the diagram loader and the --set parser (docs/hardening.md).
-# Configured by -DAIDRIVE_FUZZ=ON with clang++, in a build directory of its own:
-# the top-level CMakeLists then compiles every library with coverage
-# instrumentation, AddressSanitizer and UndefinedBehaviorSanitizer.
+# Configured by -DAIDRIVE_FUZZ=ON with clang++: the top-level CMakeLists then compiles
+# every library with coverage instrumentation, AddressSanitizer and
+# UndefinedBehaviorSanitizer. scripts/test.sh builds it in build-san/, the tree of the
+# sanitized tests, which link the same objects without libFuzzer.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "AIDRIVE_FUZZ needs clang++ and libFuzzer (Debian: clang libclang-rt-14-dev): "
                       "configure with -DCMAKE_CXX_COMPILER=clang++")
