@@ -46,10 +46,9 @@ class Residuals {
         offset_.push_back(size_);
         size_ += model.runs()[r].residuals;
       }
-    const auto& spec = model.spec();
     for (std::size_t j = 0; j < model.size(); ++j) {
-      lower_.push_back(spec.parameters[j].lower / model.scale()[j]);
-      upper_.push_back(spec.parameters[j].upper / model.scale()[j]);
+      lower_.push_back(model.lower()[j] / model.scale()[j]);
+      upper_.push_back(model.upper()[j] / model.scale()[j]);
     }
   }
   std::size_t size() const { return size_; }
@@ -77,6 +76,8 @@ class Residuals {
     for (std::size_t k = 0; k < fitted_.size(); ++k) tasks.push_back({k, n, 0.0});
     for (std::size_t j = 0; J && j < n; ++j)
       for (std::size_t k = 0; k < fitted_.size(); ++k) {
+        // A recording's delay moves only its own residuals: the other cells stay 0.
+        if (!acts_on(j, fitted_[k])) continue;
         tasks.push_back({k, j, sides[j] == -1 ? -1.0 : 1.0});
         if (sides[j] == 2) tasks.push_back({k, j, -1.0});
       }
@@ -114,6 +115,14 @@ class Residuals {
   }
 
  private:
+  // Whether parameter j can change run r's residuals (a delay only its recording's).
+  bool acts_on(std::size_t j, std::size_t r) const {
+    const auto& runs = model_.runs();
+    for (std::size_t q = 0; q < runs.size(); ++q)
+      if (runs[q].delay_parameter == static_cast<std::ptrdiff_t>(j)) return q == r;
+    return true;
+  }
+
   const FitModel& model_;
   int jobs_;
   std::vector<std::size_t> fitted_, offset_;
@@ -247,12 +256,12 @@ FitResult run_fit(const FitSpec& spec, const Registry& registry, const FitOption
   result.residuals = residuals.size();
   for (std::size_t j = 0; j < n; ++j) {
     FitEstimate e;
-    e.name = spec.parameters[j].name;
+    e.name = model.names()[j];
     e.start = model.start()[j];
     e.value = x[j] * model.scale()[j];
     const double tol = 1e-6 * model.scale()[j];
-    e.at_bound = std::abs(e.value - spec.parameters[j].lower) < tol ||
-                 std::abs(e.value - spec.parameters[j].upper) < tol;
+    e.at_bound = std::abs(e.value - model.lower()[j]) < tol ||
+                 std::abs(e.value - model.upper()[j]) < tol;
     result.estimates.push_back(e);
   }
   estimate_uncertainty(J, r, model.scale(), result.estimates, result);

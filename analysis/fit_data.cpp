@@ -42,6 +42,35 @@ double Series::at(double time) const {
   return (1.0 - a) * v[k - 1] + a * v[k];
 }
 
+void Series::make_smooth() {
+  // Natural cubic spline (second derivative 0 at both ends): for the interior rows
+  // h_{k-1} m_{k-1} + 2 (h_{k-1} + h_k) m_k + h_k m_{k+1} = 6 (d_k - d_{k-1}),
+  // d_k = (v_{k+1} - v_k) / h_k, solved by the Thomas algorithm.
+  const std::size_t n = t.size();
+  curvature_.assign(n, 0.0);
+  if (n < 3) return;
+  std::vector<double> diag(n, 1.0), upper(n, 0.0), rhs(n, 0.0);
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    const double h0 = t[k] - t[k - 1], h1 = t[k + 1] - t[k];
+    const double lower = h0 / (diag[k - 1]);  // elimination factor of row k
+    diag[k] = 2.0 * (h0 + h1) - lower * upper[k - 1];
+    upper[k] = h1;
+    rhs[k] = 6.0 * ((v[k + 1] - v[k]) / h1 - (v[k] - v[k - 1]) / h0) - lower * rhs[k - 1];
+  }
+  for (std::size_t k = n - 2; k >= 1; --k) curvature_[k] = (rhs[k] - upper[k] * curvature_[k + 1]) / diag[k];
+}
+
+double Series::smooth_at(double time) const {
+  if (curvature_.empty() || t.size() < 2) return at(time);
+  if (t.empty() || time < t.front() || time > t.back()) return std::numeric_limits<double>::quiet_NaN();
+  auto it = std::upper_bound(t.begin(), t.end(), time);
+  if (it == t.end()) --it;
+  const std::size_t k = static_cast<std::size_t>(it - t.begin());  // t[k-1] <= time <= t[k]
+  const double h = t[k] - t[k - 1], a = (t[k] - time) / h, b = 1.0 - a;
+  return a * v[k - 1] + b * v[k] +
+         ((a * a * a - a) * curvature_[k - 1] + (b * b * b - b) * curvature_[k]) * h * h / 6.0;
+}
+
 const std::vector<double>& RecordedTable::column(const std::string& name,
                                                  const std::string& where) const {
   const auto it = std::find(names.begin(), names.end(), name);

@@ -14,6 +14,16 @@ struct Series {
   std::vector<double> t, v;  ///< t ascending (s, simulation time)
   /// Linear interpolation at t; NaN outside [t.front(), t.back()].
   double at(double time) const;
+  /// Prepares smooth_at: the natural cubic spline through the rows (its second
+  /// derivatives at the rows, one tridiagonal solve).
+  void make_smooth();
+  /// The natural cubic spline at t (twice continuously differentiable in t, so that a
+  /// fitted time shift sees a smooth cost); NaN outside [t.front(), t.back()].
+  /// Linear until make_smooth() was called.
+  double smooth_at(double time) const;
+
+ private:
+  std::vector<double> curvature_;  ///< the spline's second derivative at each row
 };
 
 struct RecordedTable {

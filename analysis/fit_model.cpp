@@ -72,6 +72,7 @@ FitModel::FitModel(const FitSpec& spec, const Registry& registry)
   // The diagram as written, with the fit's overrides: errors point at its own lines.
   const LoadedDiagram base = load_diagram_file(spec.diagram, registry, spec.overrides);
   read_base_values(base.resolved);
+  add_delay_parameters();
   for (const auto& rec : spec.recordings) {
     const RecordedTable table = read_recorded_table(rec.file);
     runs_.push_back(prepare(rec, table, base.noise_params));
@@ -110,8 +111,24 @@ void FitModel::read_base_values(const std::string& resolved) {
       throw InputError(fmt::format("parameter '{}': start {} is outside its bounds [{}, {}]",
                                    p.name, value, p.lower, p.upper),
                        p.where);
+    names_.push_back(p.name);
     start_.push_back(value);
     scale_.push_back(!std::isnan(p.scale) ? p.scale : value != 0 ? std::abs(value) : 1.0);
+    lower_.push_back(p.lower);
+    upper_.push_back(p.upper);
+  }
+}
+
+void FitModel::add_delay_parameters() {
+  for (const auto& rec : spec_.recordings) {
+    if (!rec.fit_delay) continue;
+    names_.push_back(rec.name + ".delay");
+    start_.push_back(rec.delay);
+    // A delay's typical size is its range, not its start (often 0).
+    scale_.push_back(!std::isnan(rec.delay_scale) ? rec.delay_scale
+                                                  : (rec.delay_upper - rec.delay_lower) / 10.0);
+    lower_.push_back(rec.delay_lower);
+    upper_.push_back(rec.delay_upper);
   }
 }
 
@@ -119,6 +136,8 @@ FitRun FitModel::prepare(const FitRecording& rec, const RecordedTable& table,
                          const std::vector<std::string>& noise) {
   FitRun run;
   run.recording = &rec;
+  if (rec.fit_delay)
+    run.delay_parameter = std::find(names_.begin(), names_.end(), rec.name + ".delay") - names_.begin();
   YAML::Node root = YAML::LoadFile(spec_.diagram);
   for (const auto& in : spec_.inputs) {
     if (!root["blocks"][in.block])
@@ -159,12 +178,22 @@ void FitModel::choose_targets(FitRun& r, const RecordedTable& table) {
                                    "block.port[i])",
                                    c.signal),
                        c.where);
-    const Series s = table.series(r.recording->time, c.column, r.recording->offset, c.where);
+    // A fixed delay shifts the column once; a fitted one is added at every evaluation,
+    // on the natural cubic spline through the column (smooth in the delay), at the rows
+    // that have a recorded sample for every delay within its bounds.
+    const FitRecording& rec = *r.recording;
+    Series s = table.series(rec.time, c.column, rec.offset + (rec.fit_delay ? 0.0 : rec.delay),
+                            c.where);
+    const double lo = rec.fit_delay ? rec.delay_lower : 0.0, hi = rec.fit_delay ? rec.delay_upper : 0.0;
+    if (rec.fit_delay) s.make_smooth();
     r.targets.emplace_back();
     for (std::size_t i = 0; i < log.rows(); ++i) {
-      const double t = log.t()[i], v = s.at(t);
-      if (t >= c.from && t <= c.to && std::isfinite(v)) r.targets.back().push_back({i, t, v});
+      const double t = log.t()[i];
+      if (t < c.from || t > c.to || t + lo < s.t.front() || t + hi > s.t.back()) continue;
+      const double v = rec.fit_delay ? s.smooth_at(t + rec.delay) : s.at(t);
+      if (std::isfinite(v)) r.targets.back().push_back({i, t, v});
     }
+    r.recorded.push_back(std::move(s));
     r.residuals += r.targets.back().size();
     if (r.targets.back().empty())
       throw InputError(fmt::format("recording '{}': no sample of '{}' inside the window",
@@ -173,10 +202,18 @@ void FitModel::choose_targets(FitRun& r, const RecordedTable& table) {
   }
 }
 
+double FitModel::recorded(std::size_t r, std::size_t c, std::size_t i,
+                          const std::vector<double>& p) const {
+  const FitRun& run = runs_[r];
+  const auto& target = run.targets[c][i];
+  if (run.delay_parameter < 0) return target.value;
+  return run.recorded[c].smooth_at(target.t + p[static_cast<std::size_t>(run.delay_parameter)]);
+}
+
 std::vector<Override> FitModel::parameter_overrides(const std::vector<double>& p) const {
   std::vector<Override> out;
   auto vectors = vectors_;
-  for (std::size_t j = 0; j < p.size(); ++j) {
+  for (std::size_t j = 0; j < spec_.parameters.size(); ++j) {  // the delays are no overrides
     const auto [key, index] = split_index(spec_.parameters[j].name);
     if (index < 0) {
       out.push_back({key, number_text(p[j])});
@@ -212,10 +249,11 @@ bool FitModel::residuals(std::size_t r, const std::vector<double>& p, double* ou
     for (std::size_t c = 0; c < spec_.compare.size() && ok; ++c) {
       const auto& col = log.column(spec_.compare[c].signal);
       const double w = std::sqrt(spec_.compare[c].weight);
-      for (const auto& target : run.targets[c]) {
+      for (std::size_t i = 0; i < run.targets[c].size(); ++i) {
+        const auto& target = run.targets[c][i];
         ok = ok && target.row < col.size() && std::abs(log.t()[target.row] - target.t) < 1e-9;
         if (!ok) break;
-        out[k] = w * (col[target.row] - target.value);
+        out[k] = w * (col[target.row] - recorded(r, c, i, p));
         sse += out[k] * out[k];
         ++k;
       }
@@ -237,7 +275,7 @@ void FitModel::open_journal(const std::string& path) {
   journal_.open(path);
   if (!journal_) throw RuntimeError(fmt::format("cannot write the journal '{}'", path));
   journal_ << "evaluation,kind,recording";
-  for (const auto& p : spec_.parameters) journal_ << "," << csv_field(p.name);
+  for (const auto& name : names_) journal_ << "," << csv_field(name);
   journal_ << ",sse,ok\n";
 }
 

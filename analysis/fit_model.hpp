@@ -30,6 +30,10 @@ struct FitRun {
     double t, value;
   };
   std::vector<std::vector<Target>> targets;
+  /// Per compared signal: the recorded column (smooth when the delay is fitted).
+  std::vector<Series> recorded;
+  /// The index of this recording's fitted delay among the parameters; -1: fixed.
+  std::ptrdiff_t delay_parameter = -1;
   std::size_t residuals = 0;
 };
 
@@ -41,9 +45,16 @@ class FitModel {
 
   const FitSpec& spec() const { return spec_; }
   const std::vector<FitRun>& runs() const { return runs_; }
-  std::size_t size() const { return spec_.parameters.size(); }
+  /// The parameters: the fit file's, then each fitted delay ("<recording>.delay").
+  std::size_t size() const { return names_.size(); }
+  const std::vector<std::string>& names() const { return names_; }
   const std::vector<double>& start() const { return start_; }
   const std::vector<double>& scale() const { return scale_; }
+  const std::vector<double>& lower() const { return lower_; }
+  const std::vector<double>& upper() const { return upper_; }
+  /// The recorded value that target `i` of signal c of run r is compared with at p
+  /// (the column at the target's time plus the fitted delay, if any).
+  double recorded(std::size_t r, std::size_t c, std::size_t i, const std::vector<double>& p) const;
   /// The --set overrides that give the parameters the values p.
   std::vector<Override> parameter_overrides(const std::vector<double>& p) const;
   /// Run r at p: its log. Throws RuntimeError when the simulation fails.
@@ -57,6 +68,7 @@ class FitModel {
 
  private:
   void read_base_values(const std::string& resolved);
+  void add_delay_parameters();
   FitRun prepare(const FitRecording& rec, const RecordedTable& table,
                  const std::vector<std::string>& noise);
   void choose_targets(FitRun& run, const RecordedTable& table);
@@ -64,7 +76,8 @@ class FitModel {
   const FitSpec& spec_;
   const Registry& registry_;
   std::vector<FitRun> runs_;
-  std::vector<double> start_, scale_;
+  std::vector<std::string> names_;
+  std::vector<double> start_, scale_, lower_, upper_;
   /// "block.param" of an indexed parameter -> the vector it is an element of.
   std::vector<std::pair<std::string, std::vector<double>>> vectors_;
   mutable std::mutex journal_mutex_;

@@ -71,14 +71,16 @@ void report_run(const FitModel& model, std::size_t r, const std::vector<double>&
     FitScore score{run.recording->name, spec.compare[c].signal, spec.compare[c].column,
                    run.recording->validation, 0, 0, 0};
     std::vector<double> s, y;
-    for (const auto& t : run.targets[c]) {
+    for (std::size_t i = 0; i < run.targets[c].size(); ++i) {
+      const auto& t = run.targets[c][i];
       if (t.row >= sim.size()) continue;
+      const double value = model.recorded(r, c, i, p);  // at the fitted delay
       auto& row = rows.try_emplace(t.row, 3 * spec.compare.size(), nan).first->second;
       row[3 * c] = sim[t.row];
-      row[3 * c + 1] = t.value;
-      row[3 * c + 2] = sim[t.row] - t.value;
+      row[3 * c + 1] = value;
+      row[3 * c + 2] = sim[t.row] - value;
       s.push_back(sim[t.row]);
-      y.push_back(t.value);
+      y.push_back(value);
     }
     score.samples = s.size();
     score.r2 = r_squared(s, y);

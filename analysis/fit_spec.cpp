@@ -98,8 +98,34 @@ struct Reader {
   }
 };
 
+// `delay: 0.05` (fixed) or `delay: {start: 0, bounds: [-0.2, 0.2], fit: true, scale: 0.02}`.
+void delay(const Reader& r, const YAML::Node& n, FitRecording& rec) {
+  if (n.IsScalar()) {
+    rec.delay = r.number(n, "recording delay");
+    return;
+  }
+  r.keys(n, "recording delay", {"start", "bounds", "fit", "scale"});
+  if (n["start"]) rec.delay = r.number(n["start"], "delay start");
+  rec.fit_delay = n["fit"] ? r.flag(n["fit"], "delay fit") : true;
+  if (!rec.fit_delay) return;
+  // The bounds fix the compared rows: every one must have a recorded sample at every
+  // delay the solver may try.
+  if (!n["bounds"])
+    throw InputError("a fitted delay needs bounds: [low, high] (s)", r.at(n));
+  std::tie(rec.delay_lower, rec.delay_upper) = r.range(n["bounds"], "delay bounds");
+  if (n["scale"]) {
+    rec.delay_scale = r.number(n["scale"], "delay scale");
+    if (!(rec.delay_scale > 0)) throw InputError("delay scale must be positive", r.at(n["scale"]));
+  }
+  if (rec.delay < rec.delay_lower || rec.delay > rec.delay_upper)
+    throw InputError(fmt::format("delay start {} is outside its bounds [{}, {}]", rec.delay,
+                                 rec.delay_lower, rec.delay_upper),
+                     r.at(n["start"] ? n["start"] : n));
+}
+
 FitRecording recording(const Reader& r, const YAML::Node& n) {
-  r.keys(n, "recording", {"name", "file", "time", "offset", "duration", "validation", "set"});
+  r.keys(n, "recording",
+         {"name", "file", "time", "offset", "delay", "duration", "validation", "set"});
   FitRecording rec;
   rec.where = r.at(n);
   rec.file = r.path(r.need(n, "file", "a recording"), "recording file");
@@ -107,12 +133,26 @@ FitRecording recording(const Reader& r, const YAML::Node& n) {
     throw InputError(fmt::format("recording file '{}' does not exist", rec.file), r.at(n["file"]));
   rec.name = n["name"] ? r.text(n["name"], "recording name") : fs::path(rec.file).stem().string();
   if (n["time"]) rec.time = r.text(n["time"], "recording time column");
-  if (n["offset"]) rec.offset = r.number(n["offset"], "recording offset");
+  if (n["offset"]) {
+    // A shift of inputs and recorded signals together only moves the start of a
+    // time-invariant diagram: the data cannot see it. What they see is the delay.
+    if (n["offset"].IsMap())
+      throw InputError("recording offset must be a number (s): it shifts inputs and compared "
+                       "columns together, which the data cannot see; to estimate the compared "
+                       "columns' lag behind the inputs, use delay: {start, bounds, fit: true}",
+                       r.at(n["offset"]));
+    rec.offset = r.number(n["offset"], "recording offset");
+  }
+  if (n["delay"]) delay(r, n["delay"], rec);
   if (n["duration"]) {
     rec.duration = r.number(n["duration"], "recording duration");
     if (!(rec.duration > 0)) throw InputError("recording duration must be positive", r.at(n["duration"]));
   }
   if (n["validation"]) rec.validation = r.flag(n["validation"], "recording validation");
+  if (rec.validation && rec.fit_delay)
+    throw InputError("a held-out recording (validation: true) is not fitted: give its delay as "
+                     "a number (e.g. the one fitted on the others)",
+                     r.at(n["delay"]));
   rec.overrides = r.overrides(n["set"]);
   return rec;
 }
@@ -209,6 +249,12 @@ void check_unique(const FitSpec& s) {
   for (const auto& p : s.parameters)
     if (!seen.insert(p.name).second)
       throw InputError(fmt::format("parameter '{}' is listed twice", p.name), p.where);
+  for (const auto& rec : s.recordings)  // a fitted delay is the parameter "<recording>.delay"
+    if (rec.fit_delay && seen.count(rec.name + ".delay"))
+      throw InputError(fmt::format("parameter '{}.delay' clashes with recording '{}''s fitted "
+                                   "delay",
+                                   rec.name, rec.name),
+                       rec.where);
   if (std::none_of(s.recordings.begin(), s.recordings.end(),
                    [](const FitRecording& r) { return !r.validation; }))
     throw InputError("every recording is held out (validation: true): nothing to fit", s.path);

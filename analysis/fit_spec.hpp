@@ -44,6 +44,12 @@ struct FitRecording {
   std::string name, file;     ///< file: CSV with a header row
   std::string time = "t";     ///< the time column (s)
   double offset = 0.0;        ///< s after the first row at which the simulation's t = 0 lies
+  /// The compared columns' lag behind the inputs (s): a compared row at t_rec is
+  /// compared with the simulation at t_rec - t_first - offset - delay.
+  double delay = 0.0;
+  bool fit_delay = false;     ///< estimate `delay` (start) within [delay_lower, delay_upper]
+  double delay_lower = 0.0, delay_upper = 0.0;
+  double delay_scale = std::numeric_limits<double>::quiet_NaN();  ///< NaN: the bounds' width / 10
   double duration = std::numeric_limits<double>::quiet_NaN();  ///< NaN: to the last row
   bool validation = false;    ///< held out: not fitted, only predicted
   std::vector<Override> overrides;

@@ -100,3 +100,30 @@ TEST_CASE("aidrive fit fits a gain from 3 to the recorded 2 and writes its repor
   CHECK_THAT(r.out, Contains("g.k = 2 +- ") && Contains("(start 3)"));
   CHECK(fs::exists(out + "/fit.yaml"));
 }
+
+TEST_CASE("a recording's delay: fitted only with bounds and not when held out, and its offset "
+          "is never fitted",
+          "[fit]") {
+  std::string text = kGood;
+  text.replace(text.find("{file: r.csv}"), 13, "{file: r.csv, delay: {start: 0}}");
+  CHECK_THAT(error_of(fit_file(text, "d1")),
+             Contains("fit.yaml:3:26") && Contains("a fitted delay needs bounds"));
+  text = kGood;
+  text.replace(text.find("{file: r.csv}"), 13,
+               "{file: r.csv, delay: {start: 0.5, bounds: [-0.1, 0.1]}}");
+  CHECK_THAT(error_of(fit_file(text, "d2")), Contains("fit.yaml:3:34") && Contains("outside its bounds"));
+  text = kGood;
+  text.replace(text.find("{file: r.csv}"), 13,
+               "{file: r.csv}\n  - {file: r.csv, name: held, validation: true, "
+               "delay: {bounds: [0, 0.1]}}");
+  CHECK_THAT(error_of(fit_file(text, "d3")), Contains("fit.yaml:4:") && Contains("held-out"));
+  text = kGood;
+  text.replace(text.find("{file: r.csv}"), 13, "{file: r.csv, offset: {fit: true}}");
+  CHECK_THAT(error_of(fit_file(text, "d4")), Contains("fit.yaml:3:27") &&
+                                           Contains("offset must be a number") &&
+                                           Contains("delay"));
+  text = kGood;
+  text.replace(text.find("{file: r.csv}"), 13, "{file: r.csv, delay: {bound: [0, 1]}}");
+  CHECK_THAT(error_of(fit_file(text, "d5")), Contains("unknown recording delay key 'bound'") &&
+                                           Contains("bounds"));
+}

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +50,27 @@ void record(const std::string& yaml, const std::vector<Override>& overrides,
     f << fmt::format("{},{},{},{},{}\n", log.t()[i], log.column("cmd.out[0]")[i],
                      log.column("cmd.out[1]")[i], log.column("plant.encoders[0]")[i],
                      log.column("plant.encoders[1]")[i]);
+}
+
+// As record, but the encoder columns in rows of their own, `lag` s after the commands
+// that the log row holds: the measurements of a recorder whose clock lags.
+void record_lagged(const std::string& yaml, const std::vector<Override>& overrides, double lag,
+                   const std::string& csv) {
+  const RunResult run = run_yaml(yaml, overrides);
+  const auto& log = run.log;
+  std::vector<std::pair<double, std::string>> rows;
+  for (std::size_t i = 0; i < log.rows(); ++i) {
+    rows.emplace_back(log.t()[i], fmt::format("{},{},{},,\n", log.t()[i], log.column("cmd.out[0]")[i],
+                                              log.column("cmd.out[1]")[i]));
+    rows.emplace_back(log.t()[i] + lag,
+                      fmt::format("{},,,{},{}\n", log.t()[i] + lag,
+                                  log.column("plant.encoders[0]")[i],
+                                  log.column("plant.encoders[1]")[i]));
+  }
+  std::sort(rows.begin(), rows.end());
+  std::ofstream f(csv);
+  f << "t,cmd_L,cmd_R,w_L,w_R\n";
+  for (const auto& r : rows) f << r.second;
 }
 
 const FitEstimate& estimate(const FitResult& r, const std::string& name) {
@@ -132,4 +154,46 @@ parameters:
     held_out += s.validation;
   }
   CHECK(held_out == 2);
+}
+
+TEST_CASE("aidrive fit recovers a recording's delay between commands and measurements within "
+          "its uncertainty, with the friction beside it",
+          "[fit]") {
+  const fs::path dir = fresh_dir("aidrive_fit_delay");
+  const std::string diagram = (dir / "box.yaml").string();
+  std::ofstream(diagram) << box_diagram("{type: constant, value: [0, 0]}");
+  // The truth: the encoders recorded 0.07 s after the commands (not a multiple of their
+  // 0.05 s period), more Coulomb friction than shipped, 0.02 rad/s encoder noise.
+  const double lag = 0.07, coulomb = 0.55;
+  record_lagged(box_diagram(kCommand),
+                {{"plant.drivetrain_coulomb", fmt::format("{}", coulomb)}, {"plant.seed", "7"}},
+                lag, (dir / "steps.csv").string());
+  std::ofstream((dir / "fit.yaml").string()) << R"(fit: box-delay
+diagram: box.yaml
+recordings:
+  - {file: steps.csv, delay: {start: 0, bounds: [-0.1, 0.2]}}
+inputs:
+  - {block: cmd, columns: [cmd_L, cmd_R], hold: true}
+compare:
+  - {signal: "plant.encoders[0]", column: w_L}
+  - {signal: "plant.encoders[1]", column: w_R}
+parameters:
+  - {name: plant.drivetrain_coulomb, bounds: [0, 2]}
+)";
+  FitSpec spec = load_fit((dir / "fit.yaml").string());
+  spec.out = (dir / "out").string();
+  FitOptions opt;
+  opt.jobs = 2;
+  opt.figures = false;
+  const FitResult r = run_fit(spec, all_blocks(), opt);
+  const auto& d = estimate(r, "steps.delay");
+  const auto& c = estimate(r, "plant.drivetrain_coulomb");
+  INFO("delay " << d.value << " +- " << d.sigma << ", coulomb " << c.value << " +- " << c.sigma);
+  CHECK(d.identified);
+  CHECK(std::abs(d.value - lag) < 3 * d.sigma);
+  CHECK(d.sigma < 0.005);  // a real estimate: a tenth of the encoders' period
+  CHECK(std::abs(c.value - coulomb) < 3 * c.sigma);
+  CHECK(r.residual_sigma == Approx(0.02).epsilon(0.3));  // the residuals are the noise
+  // The report's recorded column is the one at the fitted delay: the fit is the noise.
+  for (const auto& s : r.scores) CHECK(s.r2 > 0.99);
 }
