@@ -5,11 +5,11 @@
 fit: husky-flooring
 diagram: husky.yaml
 recordings:
-  - {name: run-08, file: flooring_08.csv, delay: {start: 0, bounds: [-0.3, 0.3]}}
-  - {name: run-01, file: flooring_01.csv, validation: true}
+  - {name: run-08, file: flooring_08.csv, duration: 12, delay: {start: 0, bounds: [-0.3, 0.3]}}
+  - {name: run-01, file: flooring_01.csv, duration: 12, validation: true}
 inputs:
   - {block: cmd, columns: [velL, velR]}
 compare:
-  - {signal: "plant.imu[0]", column: wz}
+  - {signal: "plant.imu[0]", column: wz, window: [2.5, 12]}
 parameters:
-  - {name: "plant.mu_kinetic[1]", bounds: [0.1, 1.5]}
+  - {name: params.mu_lateral, bounds: [0.1, 1.5]}

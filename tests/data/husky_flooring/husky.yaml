@@ -11,7 +11,9 @@
 #          takes from Reina et al. 2016 (doi 10.1080/00423114.2016.1203961);
 #          the rest are the Jackal's (diagrams/plants/jackal.yaml).
 diagram: husky-flooring
-time: {duration: 10, solver: cvode-bdf, rtol: 1.0e-6, atol: 1.0e-8}
+params:
+  mu_lateral: 0.39   # the floor's lateral friction coefficient, static = kinetic (fitted)
+time: {duration: 10, solver: cvode-bdf, rtol: 1.0e-4, atol: 1.0e-6}
 blocks:
   cmd: {type: constant, value: [0, 0]}     # replaced by the recorded velL, velR (m/s)
   to_wheels: {type: gain, k: 6.0569352}    # 1 / wheel radius: m/s at the tread -> rad/s
@@ -31,6 +33,9 @@ blocks:
     motor_torque_constant: 0.044  # N m/A [reina]
     gear_ratio: 78.71          # [reina]
     imu_rate: 100              # Hz: the recordings' IMU rows
+    mcu_rate: 200              # Hz [chosen]: the Husky's MCU loop is not public
+    mu_kinetic: [0.5, $mu_lateral]   # longitudinal [urdf of the Jackal, kept], lateral fitted
+    mu_static: [0.5, $mu_lateral]    # static = kinetic: no static peak (see fit.yaml)
 wires:
   - cmd.out -> to_wheels.in
   - to_wheels.out -> plant.command
