@@ -5,8 +5,8 @@
 # (v = 0.2 m/s, omega = 0.4 rad/s, the diagrams' default) on the ground, sensor noise as
 # on the robot, on floors with the plant's friction terms switched on one at a time and
 # all together, within the plausible ranges docs/RESULTS.md gives. Then the same without
-# sensor noise (a limit cycle stays, a noise response goes), and the pivot on the
-# roughest floor.
+# sensor noise (a limit cycle stays, a noise response goes), the pivot on the
+# roughest floor, and a slower circle whose inner wheel nearly stops.
 #   aidrive study diagrams/experiments/ground_friction.yaml -j2
 study: ground_friction
 title: "The ground finding with the friction terms"
@@ -60,6 +60,10 @@ runs:
   - {name: h-circle-rough-noise-free, group: "the same without sensor noise", diagram: diagrams/hierarchical.yaml, set: ['plant.mu_static=[1.0,1.01]', plant.stribeck_velocity=0.002, plant.drivetrain_stribeck_peak=0.4, plant.drivetrain_stribeck_speed=0.1, plant.com_height=0.12, plant.front_load_fraction=0.6, plant.encoder_noise=0, plant.gyro_noise=0, plant.accel_noise=0]}
   - {name: nh-pivot-rough, group: "pivot on the roughest floor, sensor noise as on the robot", diagram: diagrams/nonhierarchical.yaml, set: ['cmd.after=[0,0,0.4]', 'plant.mu_static=[1.0,1.01]', plant.stribeck_velocity=0.002, plant.drivetrain_stribeck_peak=0.4, plant.drivetrain_stribeck_speed=0.1, plant.com_height=0.12, plant.front_load_fraction=0.6]}
   - {name: h-pivot-rough, group: "pivot on the roughest floor, sensor noise as on the robot", diagram: diagrams/hierarchical.yaml, set: ['cmd.after=[0,0,0.4]', 'plant.mu_static=[1.0,1.01]', plant.stribeck_velocity=0.002, plant.drivetrain_stribeck_peak=0.4, plant.drivetrain_stribeck_speed=0.1, plant.com_height=0.12, plant.front_load_fraction=0.6]}
+  - {name: nh-slow-circle-shipped, group: "a slower circle, v = 0.11 m/s: the inner wheel near rest, sensor noise as on the robot", diagram: diagrams/nonhierarchical.yaml, set: ['cmd.after=[0.11,0,0.4]']}
+  - {name: h-slow-circle-shipped, group: "a slower circle, v = 0.11 m/s: the inner wheel near rest, sensor noise as on the robot", diagram: diagrams/hierarchical.yaml, set: ['cmd.after=[0.11,0,0.4]']}
+  - {name: nh-slow-circle-static-2.0-vs-0.002, group: "a slower circle, v = 0.11 m/s: the inner wheel near rest, sensor noise as on the robot", diagram: diagrams/nonhierarchical.yaml, set: ['cmd.after=[0.11,0,0.4]', 'plant.mu_static=[1.0,1.01]', plant.stribeck_velocity=0.002]}
+  - {name: h-slow-circle-static-2.0-vs-0.002, group: "a slower circle, v = 0.11 m/s: the inner wheel near rest, sensor noise as on the robot", diagram: diagrams/hierarchical.yaml, set: ['cmd.after=[0.11,0,0.4]', 'plant.mu_static=[1.0,1.01]', plant.stribeck_velocity=0.002]}
 metrics:
   - {name: "yaw-rate RMS [rad/s]", kind: rms, signal: "plant.truth[2]", window: [3, 6]}
   - {name: "w_L RMS [rad/s]", kind: rms, signal: "plant.truth[3]", window: [3, 6]}
