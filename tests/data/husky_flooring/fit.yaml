@@ -1,7 +1,10 @@
-# aidrive fit: a Husky A200 on indoor flooring (BorealTC, PROVENANCE.md), the skid-steer
-# turn and the IMU's lag. Fitted on run 08 (22.8 s of curves), held out: run 01 (20 s).
-# The measured wheel speeds drive the plant (linear between the 6.5 Hz rows), the
-# simulated gyro is compared with the recorded yaw rate (100 Hz) at 50 Hz.
+# aidrive fit: a Husky A200 on indoor flooring (BorealTC, PROVENANCE.md): the floor's
+# lateral friction (static = kinetic: with a static peak the simulated robot sticks and
+# slips through these curves where the real one turns smoothly, docs/fitting.md) and the
+# IMU's lag. Fitted on the first 12 s of run 08, held out: the first 12 s of run 01.
+# The measured wheel speeds drive the plant (linear between the 6.5 Hz rows); the
+# simulated gyro is compared with the recorded yaw rate (100 Hz) at 50 Hz from 2.5 s,
+# after the spin-up from rest that the recordings (already moving at t = 0) do not have.
 fit: husky-flooring
 diagram: husky.yaml
 recordings:

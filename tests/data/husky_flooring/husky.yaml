@@ -35,7 +35,7 @@ blocks:
     imu_rate: 100              # Hz: the recordings' IMU rows
     mcu_rate: 200              # Hz [chosen]: the Husky's MCU loop is not public
     mu_kinetic: [0.5, $mu_lateral]   # longitudinal [urdf of the Jackal, kept], lateral fitted
-    mu_static: [0.5, $mu_lateral]    # static = kinetic: no static peak (see fit.yaml)
+    mu_static: [0.5, $mu_lateral]    # static = kinetic: no static peak (docs/fitting.md)
 wires:
   - cmd.out -> to_wheels.in
   - to_wheels.out -> plant.command
