@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "engine/diagram_jacobian.hpp"
+#include "engine/divergence.hpp"
 #include "engine/errors.hpp"
 #include "engine/hit_trigger.hpp"
 #include "engine/rational.hpp"
@@ -19,19 +20,10 @@
 namespace aidrive {
 
 namespace {
-// Every element finite and within [-bound, bound]: one pass, no allocation
-// (NaN fails the comparison, so this also catches NaN and Inf).
+// Every element finite and within [-bound, bound] (engine/divergence.hpp).
 template <class V>
 bool within(const V& v, double bound) {
-  return (v.array().abs() <= bound).all();
-}
-
-// The first element of `v` outside the bound, for the message.
-template <class V>
-Eigen::Index first_outside(const V& v, double bound) {
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (!(std::abs(v[i]) <= bound)) return i;
-  return 0;
+  return within_bound(v.data(), v.size(), bound);
 }
 }  // namespace
 
@@ -49,6 +41,16 @@ struct Simulator::Impl final : OdeSystem {
     std::vector<Vector> held;      // last outputs seen by the ODE (feeds_ode only)
   };
   std::vector<Run> run;
+  // What an instant visits, fixed when the diagram is prepared: every slot in
+  // execution order with its schedule (-1: continuous, every instant), the
+  // discrete slots (their updates), and the slots with state (the divergence
+  // check after the updates).
+  struct Visit {
+    int slot, schedule;
+    bool frozen = false;  // output_pass: a frozen source (the `frozen` flag below)
+  };
+  std::vector<Visit> output_pass, update_pass;
+  std::vector<int> stateful;
   std::vector<double> bounds;         // per slot: its divergence bound (its own, or time.bound)
   std::vector<int> continuous_order;  // order restricted to continuous slots
   std::vector<std::vector<int>> consumers;  // slots that read an output of each slot
@@ -116,6 +118,11 @@ struct Simulator::Impl final : OdeSystem {
       for (const auto& [src, port] : d.slots[s].sources) run[s].u.push_back(&run[src].y[port]);
     for (int s : d.order)
       if (run[s].schedule < 0) continuous_order.push_back(s);
+    for (int s : d.order) output_pass.push_back({s, run[s].schedule});
+    for (int s = 0; s < n; ++s) {
+      if (run[s].schedule >= 0) update_pass.push_back({s, run[s].schedule});
+      if (d.slots[s].xc_size > 0 || d.slots[s].xd_size > 0) stateful.push_back(s);
+    }
     log_schedule = schedules;
     frozen.assign(n, 0);
     mark_ode_inputs();
@@ -258,7 +265,7 @@ struct Simulator::Impl final : OdeSystem {
   template <class V>
   [[noreturn]] void diverged(int s, const std::string& what, const V& v, double t) const {
     const auto& slot = d.slots[s];
-    const Eigen::Index i = first_outside(v, bounds[s]);
+    const Eigen::Index i = first_outside_bound(v.data(), v.size(), bounds[s]);
     const double x = v[i];
     const std::string problem =
         std::isfinite(x) ? fmt::format("= {:.6g} exceeds the divergence bound {:g}", x, bounds[s])
@@ -270,20 +277,21 @@ struct Simulator::Impl final : OdeSystem {
   }
 
   void check_outputs(int s, double t) const {
-    for (std::size_t p = 0; p < run[s].y.size(); ++p)
-      if (!within(run[s].y[p], bounds[s]))
-        diverged(s, fmt::format("output '{}'", d.slots[s].block->outputs()[p].name), run[s].y[p],
-                 t);
+    const double bound = bounds[s];
+    for (const Vector& y : run[s].y)
+      if (!within(y, bound)) {
+        const std::size_t p = static_cast<std::size_t>(&y - run[s].y.data());
+        diverged(s, fmt::format("output '{}'", d.slots[s].block->outputs()[p].name), y, t);
+      }
   }
 
   void check_states(double t) const {
-    for (std::size_t s = 0; s < run.size(); ++s) {
+    for (int s : stateful) {
       const auto& slot = d.slots[s];
       const auto x = xc.segment(slot.xc_offset, slot.xc_size);
-      if (slot.xc_size > 0 && !within(x, bounds[s]))
-        diverged(static_cast<int>(s), "continuous state", x, t);
+      if (slot.xc_size > 0 && !within(x, bounds[s])) diverged(s, "continuous state", x, t);
       if (slot.xd_size > 0 && !within(run[s].xd, bounds[s]))
-        diverged(static_cast<int>(s), "discrete state", run[s].xd, t);
+        diverged(s, "discrete state", run[s].xd, t);
     }
   }
 
@@ -352,12 +360,15 @@ struct Simulator::Impl final : OdeSystem {
   }
 
   // Which schedules hit at `tick`. `due[i]` stays valid while ticks only advance:
-  // a known hit less than a period ahead is the first at or after `tick`;
-  // anything else (unknown, passed, or more than a period ahead after a jump
-  // back, before an offset's first hit) is recomputed.
+  // a known hit less than a period ahead is the first at or after `tick`; a
+  // known hit passed by at most a period moves on by one period (the common
+  // step: no division); anything else (unknown, passed further, or more than a
+  // period ahead after a jump back, before an offset's first hit) is recomputed.
   void mark_hits(std::int64_t tick) {
     const auto& sched = timebase->schedules();
     for (std::size_t i = 0; i < sched.size(); ++i) {
+      if (due[i] >= 0 && due[i] < tick && tick - due[i] <= sched[i].period)
+        due[i] += sched[i].period;
       if (due[i] < tick || due[i] - tick >= sched[i].period)
         due[i] = tick > 0 ? sched[i].next_after(tick - 1) : sched[i].offset;
       hit[i] = due[i] == tick;
@@ -381,13 +392,11 @@ struct Simulator::Impl final : OdeSystem {
     t_major = t;
     mark_hits(tick);
     const bool log_now = logging && hit[log_schedule];
-    for (int s : d.order) {
-      auto& r = run[s];
-      if (r.schedule >= 0 && !hit[r.schedule]) continue;
-      if (frozen[s]) continue;
-      call_output(s, t, xc.data());
-      check_outputs(s, t);
-      if (r.schedule >= 0) ++stats.sample_hits;
+    for (const Visit& v : output_pass) {
+      if ((v.schedule >= 0 && !hit[v.schedule]) || v.frozen) continue;
+      call_output(v.slot, t, xc.data());
+      check_outputs(v.slot, t);
+      if (v.schedule >= 0) ++stats.sample_hits;
     }
     if (log_now && sink) {
       for (std::size_t i = 0; i < columns.size(); ++i)
@@ -395,18 +404,19 @@ struct Simulator::Impl final : OdeSystem {
       sink->row(t, row);
     }
     bool ode_input_changed = false;
-    for (std::size_t s = 0; s < run.size(); ++s) {
+    for (const Visit& v : update_pass) {
+      if (!hit[v.schedule]) continue;
+      const int s = v.slot;
       auto& r = run[s];
-      if (r.schedule < 0 || !hit[r.schedule]) continue;
       {  // every discrete block gets its update, with or without state
-        r.xd_next = r.xd;
+        VecMap next(r.xd_next.data(), r.xd_next.size());
+        next = r.xd;  // sized once: no size check, no allocation
         try {
-          d.slots[s].block->update(context(static_cast<int>(s), t, xc.data()),
-                                   VecMap(r.xd_next.data(), r.xd_next.size()));
+          d.slots[s].block->update(context(s, t, xc.data()), next);
         } catch (const RuntimeError&) {
           throw;
         } catch (const std::exception& e) {
-          block_failed(static_cast<int>(s), t, "update", e);
+          block_failed(s, t, "update", e);
         }
         r.xd.swap(r.xd_next);
       }
@@ -659,7 +669,10 @@ RunStats Simulator::run() {
       const std::int64_t next = I.next_hit_after(tick, sched.size());
       const bool last = next > end_tick;
       const double t_next = last ? duration : I.timebase->seconds(next);
-      // Integrate to the next instant, stopping at events of continuous blocks.
+      // Integrate to the next instant, stopping at events of continuous blocks
+      // (without continuous state there is nothing to integrate, and no event
+      // needs a stop: outputs are only read at the instants).
+      if (!I.solver) t = t_next;
       while (t < t_next) {
         double ev = I.next_event(t);
         double stop = std::min(ev, t_next);
@@ -818,6 +831,8 @@ void Simulator::freeze_sources() {
     if (!slot.sources.empty() || slot.xc_size > 0 || slot.xd_size > 0 || I.frozen[s]) continue;
     I.call_output(static_cast<int>(s), t, I.xc.data());
     I.frozen[s] = 1;
+    for (auto& v : I.output_pass)
+      if (v.slot == static_cast<int>(s)) v.frozen = true;
   }
   I.step_reinit = true;
 }

@@ -1,6 +1,8 @@
 // Engine overhead: the cost of one simulation step of a diagram of generic
 // blocks against a hand-written loop of exactly the same math.
-//   bench_engine [repeats (default 15)] [steps (default 200000)]
+//   bench_engine [repeats (default 15)] [steps (default 200000)] [discrete|continuous [n]]
+// The third argument runs one case only (the fourth: one size n) (for callgrind: the instruction count of
+// Simulator::run and of the hand-written loop, scripts/engine_instructions.sh).
 // Prints a Markdown section (scripts/bench.sh assembles docs/PERFORMANCE.md).
 //
 // Two cases, each at several signal sizes n:
@@ -164,6 +166,8 @@ struct Row {
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 15;
   const long steps = argc > 2 ? std::max(10L, std::atol(argv[2])) : 200000;
+  const std::string only = argc > 3 ? argv[3] : "";
+  const int only_n = argc > 4 ? std::atoi(argv[4]) : 0;
   const double duration = static_cast<double>(steps) / rate;
   Registry registry;
   register_generic_blocks(registry);
@@ -171,6 +175,7 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   auto measure = [&](const std::string& name, int n, const std::string& yaml,
                      const std::string& probe, auto by_hand) {
+    if (only_n > 0 && n != only_n) return;
     std::vector<double> engine_ns, hand_ns;
     double max_difference = 0.0;
     for (int r = 0; r < repeats; ++r) {
@@ -185,12 +190,16 @@ int main(int argc, char** argv) {
     }
     rows.push_back({name, n, spread(engine_ns), spread(hand_ns), max_difference});
   };
-  for (int n : {1, 3, 12, 48})
+  for (int n : {1, 3, 12, 48}) {
+    if (only == "continuous") break;
     measure("discrete loop, 5 blocks", n, discrete_yaml(n, duration), "plant.out",
             run_discrete_by_hand);
-  for (int n : {2, 6, 12, 48})
+  }
+  for (int n : {2, 6, 12, 48}) {
+    if (only == "discrete") break;
     measure("continuous plant, euler", n, continuous_yaml(n, duration), "plant.out",
             run_continuous_by_hand);
+  }
 
   fmt::print("## Engine overhead per simulation step (bench_engine)\n\n");
   fmt::print(
