@@ -127,17 +127,20 @@ struct StackPath {
     }
     Slot& first = layers.front();
     first.u[first.prior] = eta.head(first.u[first.prior].size());
+    // The wired inputs read the source's output in place, as the engine's do
+    // (engine/simulator.cpp: an input is a pointer to its source's output).
+    for (std::size_t h = 1; h < layers.size(); ++h)
+      layers[h].ptrs[layers[h].prior] = &layers[h - 1].y[layers[h - 1].down];
+    for (std::size_t h = 0; h + 1 < layers.size(); ++h)
+      layers[h].ptrs[layers[h].below] = &layers[h + 1].y[layers[h + 1].up];
   }
 
   void step() {
     const std::size_t n = layers.size();
     for (std::size_t h = 0; h < n; ++h) {  // outputs, top down (up is feedthrough of prior)
       Slot& s = layers[h];
-      if (h > 0) s.u[s.prior] = layers[h - 1].y[layers[h - 1].down];
       s.block->output(s.context(), s.y);
     }
-    for (std::size_t h = 0; h + 1 < n; ++h)
-      layers[h].u[layers[h].below] = layers[h + 1].y[layers[h + 1].up];
     for (Slot& s : layers) s.block->derivatives(s.context(), VecMap(s.dx.data(), s.dx.size()));
     for (Slot& s : layers) s.x += h * s.dx;
   }
@@ -580,8 +583,8 @@ int main(int argc, char** argv) {
         "dynamic sizes alone, the same hand-written equations with MatrixXd, cost {:.2f}x; the "
         "layer's shared functions (general loops over one layer's LayerWork vectors, sizes "
         "from the diagram) are {:.2f}x the dynamic-size hand-written code; the block interface "
-        "(virtual calls, contexts, copying the state outputs mu_x, mu_v, down, action and the "
-        "wired up/down/prior/below every step) adds {:.2f}x. A two-layer step through the "
+        "(virtual calls, contexts, copying the state outputs mu_x, mu_v, down and action every "
+        "step; the wired inputs are read in place, as in the engine) adds {:.2f}x. A two-layer step through the "
         "block API is {:.2f} us, {:.3f} % of one core at the thesis' 500 Hz loop.\n\n",
         r.order, b, b / f, d / f, fn / d, b / fn, b / 1000, b * 500 / 1e9 * 100);
   }
