@@ -601,6 +601,7 @@ std::string run_threads(const Study& s, const std::vector<const RunSpec*>& runs,
         std::lock_guard lock(mutex);
         if (no_plotter.empty()) no_plotter = why;
         ++done;
+        if (opt.finished) opt.finished(static_cast<std::size_t>(runs[i] - s.runs.data()), *o);
         if (opt.progress)
           opt.progress(fmt::format("[{}/{}] {} {} ({:.1f} s simulated in {:.1f} s)", done,
                                    runs.size(), o->name, status(*o), o->t_end, o->wall_seconds));

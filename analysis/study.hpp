@@ -92,6 +92,10 @@ struct StudyOptions {
   std::string only;                 ///< run names containing this string (empty = all)
   std::vector<Override> overrides;  ///< applied to every run, after its own
   std::function<void(const std::string&)> progress;  ///< one line per finished run
+  /// Called once for each run whose outcome is written, as it is (a thread's or a SLURM
+  /// task's; on SLURM seen at the next poll), with the run's index in Study::runs; calls
+  /// are never concurrent. `aidrive tune` journals an evaluation when its last run ends.
+  std::function<void(std::size_t run, const RunOutcome&)> finished;
   Executor executor = Executor::threads;
   SlurmOptions slurm;  ///< with Executor::slurm
   /// Run only the selected runs that have no outcome for their current specification

@@ -163,18 +163,44 @@ void cancel_and_wait(const Submission& sub, const StudyOptions& opt) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
 }
 
+// Passes each run's outcome to opt.finished once, when its file has appeared.
+class OutcomeWatch {
+ public:
+  OutcomeWatch(const Study& s, const std::vector<const RunSpec*>& runs, const StudyOptions& opt)
+      : s_(s), runs_(runs), opt_(opt), reported_(runs.size(), false) {}
+  void look() {
+    if (!opt_.finished) return;
+    for (std::size_t i = 0; i < runs_.size(); ++i) {
+      if (reported_[i]) continue;
+      const auto o = read_outcome(outcome_path(s_, runs_[i]->name), fingerprint(s_, *runs_[i], opt_));
+      if (!o) continue;
+      reported_[i] = true;
+      opt_.finished(static_cast<std::size_t>(runs_[i] - s_.runs.data()), *o);
+    }
+  }
+
+ private:
+  const Study& s_;
+  const std::vector<const RunSpec*>& runs_;
+  const StudyOptions& opt_;
+  std::vector<bool> reported_;
+};
+
 // Waits until every task has ended (or the controller forgot the job); returns
-// the last state seen of each task.
-std::map<int, slurm::TaskStatus> wait_for(const Submission& sub, const StudyOptions& opt) {
+// the last state seen of each task. Each poll passes the new outcomes on.
+std::map<int, slurm::TaskStatus> wait_for(const Submission& sub, const StudyOptions& opt,
+                                          OutcomeWatch& watch) {
   std::map<int, slurm::TaskStatus> last;
   Counts shown{-1, -1, -1, -1};
   int failures = 0;
   while (true) {
     if (!pause(opt.slurm.poll_seconds, opt.stop)) {
       cancel_and_wait(sub, opt);
+      watch.look();
       throw StudyInterrupted(fmt::format("interrupted: job {} cancelled", sub.job_id));
     }
     const auto now = poll(sub, failures);
+    watch.look();
     if (now.empty()) return last;  // ended long enough ago to be forgotten
     if (now.count(-1)) continue;
     last = now;
@@ -238,9 +264,10 @@ std::string failure_text(const std::vector<FailedTask>& failed, std::size_t runs
 std::string run_on_slurm(const Study& s, const std::vector<const RunSpec*>& runs,
                          const StudyOptions& opt) {
   const Submission sub = submit(s, runs, opt);
+  OutcomeWatch watch(s, runs, opt);
   std::map<int, slurm::TaskStatus> states;
   try {
-    states = wait_for(sub, opt);
+    states = wait_for(sub, opt, watch);
   } catch (const StudyInterrupted& e) {
     std::size_t kept = 0;
     for (const auto* r : runs)
@@ -249,6 +276,7 @@ std::string run_on_slurm(const Study& s, const std::vector<const RunSpec*>& runs
         fmt::format("{}; {} of {} runs have their outcome, --retry-failed runs the others",
                     e.what(), kept, runs.size()));
   }
+  watch.look();
   const auto failed = failed_tasks(s, runs, opt, sub, states);
   if (!failed.empty()) throw StudyTasksFailed(failure_text(failed, runs.size()), failed);
   return sub.job_id;

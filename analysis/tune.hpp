@@ -5,9 +5,9 @@
 // (the thesis' bottom-up procedure), with constraints as a penalty.
 //
 //   tune_file.cpp      the tune file (strict YAML, like study files)
-//   tune_eval.cpp      one evaluation: the study, its metrics, objective, constraints
+//   tune_eval.cpp      a batch of evaluations: one study, metrics, objective, constraints
 //   tune_journal.cpp   the CSV journal, written as it goes and replayed by --resume
-//   tune_optimise.cpp  the stages, NLopt, budgets, progress, interruption
+//   tune_optimise.cpp  the stages, NLopt in batches, budgets, progress, interruption
 //   tune_report.cpp    overlay YAML, validation runs, figures and the Markdown report
 #pragma once
 
@@ -123,7 +123,7 @@ struct Evaluation {
   std::map<std::string, double> metrics;       ///< "scenario:metric" -> value (defined ones)
   std::map<std::string, double> constraints;   ///< constraint label -> value
   std::map<std::string, double> violations;    ///< constraint label -> relative violation (> 0)
-  double wall_seconds = 0;
+  double wall_seconds = 0;  ///< of its runs, summed
   bool replayed = false;     ///< taken from the journal (--resume), not simulated
   bool input_error = false;  ///< failed on bad input (a metric's signal not logged, a bad value)
 };
@@ -133,26 +133,41 @@ struct Evaluation {
 std::string constraint_label(const TuneConstraint& c, const std::string& scenario, bool upper);
 
 struct TuneOptions {
-  int jobs = 1;                         ///< runs of one evaluation in parallel
+  int jobs = 1;                         ///< runs of one batch in parallel (threads executor)
+  Executor executor = Executor::threads;  ///< where a batch's runs execute
+  SlurmOptions slurm;                   ///< with Executor::slurm: one job array per batch
   bool resume = false;                  ///< replay the journal's evaluations
   double budget_scale = 1;              ///< multiplies every stage's budget
   std::vector<Override> overrides;      ///< applied to every scenario, after its own
-  const std::atomic<bool>* stop = nullptr;  ///< set: stop after the evaluation in progress
+  /// Set (Ctrl-C): the batch in progress stops (its running runs, or its SLURM array, are
+  /// cancelled); its evaluations that ended are journaled, the tune ends interrupted.
+  const std::atomic<bool>* stop = nullptr;
   std::function<void(const std::string&)> progress;  ///< the progress line, redrawn
   std::function<void(const std::string&)> message;   ///< other lines
 };
 
-/// Evaluates `values` for a stage: one study of its scenarios (logs in `logs_dir`,
-/// removed afterwards). Never throws for a failed run or an undefined metric (the
-/// evaluation is "failed"); throws InputError for a metric that names no logged signal.
-Evaluation evaluate(const TuneSpec& spec, int stage, const std::vector<double>& values,
-                    const Registry& registry, const TuneOptions& options,
-                    const std::string& logs_dir);
+/// The study options of the tune's runs (jobs, executor, SLURM, stop).
+StudyOptions study_options(const TuneOptions& options);
+
+/// Evaluates `points` (each every parameter's values) of a stage as one batch: every
+/// run of every point (its scenarios, once per seed) goes through one run_study on
+/// options.executor (logs in `logs_dir`, removed afterwards). `done(i, e)` gets point
+/// i's evaluation as soon as its last run has ended (so in the order they end, never
+/// concurrently). A failed run or an undefined metric fails only its evaluation, a bad
+/// value or a metric that names no logged signal too (input_error); throws
+/// StudyInterrupted when options.stop was set (the points that ended went to `done`)
+/// and RuntimeError naming the runs and logs when SLURM tasks failed.
+std::vector<Evaluation> evaluate_batch(const TuneSpec& spec, int stage,
+                                       const std::vector<std::vector<double>>& points,
+                                       const Registry& registry, const TuneOptions& options,
+                                       const std::string& logs_dir,
+                                       const std::function<void(std::size_t, const Evaluation&)>& done);
 
 struct StageResult {
   std::vector<double> start, best;  ///< every parameter's value
   Evaluation best_eval;
   int evaluations = 0, simulated = 0;
+  int batches = 0;  ///< batches simulated (each one run_study: one SLURM array)
   double wall_seconds = 0;
   std::vector<double> best_so_far;  ///< penalised objective after each evaluation
 };

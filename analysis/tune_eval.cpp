@@ -181,60 +181,76 @@ std::vector<Override> parameter_overrides(const TuneSpec& spec, const std::vecto
   return out;
 }
 
-Evaluation evaluate(const TuneSpec& spec, int stage, const std::vector<double>& values,
-                    const Registry& registry, const TuneOptions& opt,
-                    const std::string& logs_dir) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const TuneStage& st = spec.stages[static_cast<std::size_t>(stage)];
+namespace {
+
+// One point of a batch: its runs in the batch's study, and their outcomes as they end.
+struct Point {
   Evaluation e;
-  e.stage = stage;
-  e.values = values;
-  Study study;
-  study.name = spec.name;
-  study.path = spec.path;
-  study.logs_dir = logs_dir;
-  study.report = logs_dir + "/RESULTS.md";
-  study.csv = logs_dir + "/RESULTS.csv";
-  study.figures_dir = logs_dir + "/figures";
-  for (std::size_t i : stage_metrics(spec, st)) study.metrics.push_back(spec.metrics[i]);
-  std::vector<std::string> names;  // the stage's scenarios
-  std::vector<std::string> scenario_of_run;
+  std::vector<std::string> names;            ///< the stage's scenarios
+  std::vector<std::string> scenario_of_run;  ///< per run of this point
+  std::size_t first = 0;                     ///< its first run in the study
+  std::vector<std::optional<RunOutcome>> outcomes;  ///< per run, as they end
+  std::size_t ended = 0;
+  bool done = false;
+};
+
+// The point's runs, appended to the study: each scenario (once per seed) with the
+// point's values. A bad value or override fails only this point (input_error).
+void add_runs(const TuneSpec& spec, const TuneStage& st, const Registry& registry,
+              const TuneOptions& opt, std::size_t index, Point& p, Study& study) {
+  std::vector<RunSpec> runs;
+  for (std::size_t si : st.scenarios) {
+    const TuneScenario& sc = spec.scenarios[si];
+    p.names.push_back(sc.name);
+    std::vector<Override> base_o = sc.overrides;
+    base_o.insert(base_o.end(), opt.overrides.begin(), opt.overrides.end());
+    const LoadedDiagram base = load_diagram_file(sc.diagram, registry, base_o);
+    const std::vector<Override> params = parameter_overrides(spec, p.e.values, base);
+    const std::vector<long> seeds = sc.seeds.empty() ? std::vector<long>{-1} : sc.seeds;
+    for (long seed : seeds) {
+      RunSpec r;
+      r.name = fmt::format("p{}-{}", index,
+                           sc.seeds.empty() ? sc.name : fmt::format("{}-seed{}", sc.name, seed));
+      r.diagram = sc.diagram;
+      r.figure = false;
+      r.where = sc.where;
+      r.overrides = scenario_overrides(sc, opt, base, sc.seeds.empty() ? nullptr : &seed);
+      r.overrides.insert(r.overrides.end(), params.begin(), params.end());
+      load_diagram_file(r.diagram, registry, r.overrides);  // a bad run fails here, alone
+      runs.push_back(std::move(r));
+      p.scenario_of_run.push_back(sc.name);
+    }
+  }
+  p.first = study.runs.size();
+  p.outcomes.resize(runs.size());
+  for (auto& r : runs) study.runs.push_back(std::move(r));
+}
+
+void fail(Evaluation& e, const std::string& why, bool input_error, double failed) {
+  e.status = "failed";
+  e.error = why;
+  e.input_error = input_error;
+  e.objective = std::numeric_limits<double>::quiet_NaN();
+  e.penalised = failed;
+}
+
+// The point's objective and constraints from its runs' outcomes (in run order).
+void score_point(const TuneSpec& spec, const TuneStage& st, Point& p) {
+  Evaluation& e = p.e;
+  e.wall_seconds = 0;
+  for (const auto& o : p.outcomes) e.wall_seconds += o->wall_seconds;
   std::map<std::string, std::optional<double>> values_of;  // "scenario:metric"
   try {
-    for (std::size_t si : st.scenarios) {
-      const TuneScenario& sc = spec.scenarios[si];
-      names.push_back(sc.name);
-      std::vector<Override> base_o = sc.overrides;
-      base_o.insert(base_o.end(), opt.overrides.begin(), opt.overrides.end());
-      const LoadedDiagram base = load_diagram_file(sc.diagram, registry, base_o);
-      const std::vector<Override> params = parameter_overrides(spec, values, base);
-      const std::vector<long> seeds = sc.seeds.empty() ? std::vector<long>{-1} : sc.seeds;
-      for (long seed : seeds) {
-        RunSpec r;
-        r.name = sc.seeds.empty() ? sc.name : fmt::format("{}-seed{}", sc.name, seed);
-        r.diagram = sc.diagram;
-        r.figure = false;
-        r.where = sc.where;
-        r.overrides = scenario_overrides(sc, opt, base, sc.seeds.empty() ? nullptr : &seed);
-        r.overrides.insert(r.overrides.end(), params.begin(), params.end());
-        study.runs.push_back(std::move(r));
-        scenario_of_run.push_back(sc.name);
-      }
-    }
-    StudyOptions so;
-    so.jobs = opt.jobs;
-    so.figures = false;
-    const std::vector<RunOutcome> out = run_study(study, registry, so);
-    std::error_code ec;
-    fs::remove_all(logs_dir, ec);
     // Per scenario: the mean of a metric over its seeds; a failed run fails the evaluation.
     std::map<std::string, std::vector<double>> samples;
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      if (!out[i].ok)
-        throw RuntimeError(fmt::format("run '{}' {}: {}", out[i].name,
-                                       out[i].unstable ? "diverged" : "stopped", out[i].error));
-      for (const auto& [metric, v] : out[i].values) {
-        const std::string key = scenario_of_run[i] + ":" + metric;
+    for (std::size_t i = 0; i < p.outcomes.size(); ++i) {
+      const RunOutcome& o = *p.outcomes[i];
+      const std::string run = o.name.substr(o.name.find('-') + 1);
+      if (!o.ok)
+        throw RuntimeError(
+            fmt::format("run '{}' {}: {}", run, o.unstable ? "diverged" : "stopped", o.error));
+      for (const auto& [metric, v] : o.values) {
+        const std::string key = p.scenario_of_run[i] + ":" + metric;
         if (!v) {
           values_of[key] = std::nullopt;
           continue;
@@ -250,23 +266,106 @@ Evaluation evaluate(const TuneSpec& spec, int stage, const std::vector<double>& 
     }
     for (const auto& [key, v] : values_of)
       if (v) e.metrics[key] = *v;
-    score(spec, st, names, values_of, e);
-  } catch (const InputError& err) {
-    e.status = "failed";
-    e.error = err.what();
-    e.input_error = true;
+    score(spec, st, p.names, values_of, e);
   } catch (const std::exception& err) {
-    e.status = "failed";
-    e.error = err.what();
+    fail(e, err.what(), false, spec.failed);
   }
-  if (e.status == "failed") {
-    e.objective = std::numeric_limits<double>::quiet_NaN();
-    e.penalised = spec.failed;
-    std::error_code ec;
-    fs::remove_all(logs_dir, ec);
+}
+
+// A failed SLURM task: which points' runs it left without an outcome, and its log.
+std::string tasks_failed_text(const StudyTasksFailed& f) {
+  std::string text = "SLURM tasks ended without the outcome of their runs:";
+  for (const auto& t : f.failed)
+    text += fmt::format("\n  run{} '{}': task {} of job {}: {}, exit code {}, log {}",
+                        t.runs.size() > 1 ? "s" : "", fmt::join(t.runs, "', '"), t.task,
+                        t.job_id, t.job_state, t.exit_code, t.log);
+  return text +
+         "\nthe evaluations that ended are journaled; after fixing the cause, `aidrive tune "
+         "--resume` continues";
+}
+
+}  // namespace
+
+StudyOptions study_options(const TuneOptions& opt) {
+  StudyOptions so;
+  so.jobs = opt.jobs;
+  so.executor = opt.executor;
+  so.slurm = opt.slurm;
+  so.stop = opt.stop;
+  so.progress = [&opt](const std::string& line) {  // the job arrays, on SLURM
+    if (opt.message && line.rfind("slurm:", 0) == 0) opt.message(line);
+  };
+  return so;
+}
+
+std::vector<Evaluation> evaluate_batch(const TuneSpec& spec, int stage,
+                                       const std::vector<std::vector<double>>& points,
+                                       const Registry& registry, const TuneOptions& opt,
+                                       const std::string& logs_dir,
+                                       const std::function<void(std::size_t, const Evaluation&)>& done) {
+  const TuneStage& st = spec.stages[static_cast<std::size_t>(stage)];
+  Study study;
+  study.name = spec.name;
+  study.path = spec.path;
+  study.logs_dir = logs_dir;
+  study.report = logs_dir + "/RESULTS.md";
+  study.csv = logs_dir + "/RESULTS.csv";
+  study.figures_dir = logs_dir + "/figures";
+  for (std::size_t i : stage_metrics(spec, st)) study.metrics.push_back(spec.metrics[i]);
+  std::vector<Point> ps(points.size());
+  std::vector<std::size_t> point_of_run;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    Point& p = ps[i];
+    p.e.stage = stage;
+    p.e.values = points[i];
+    try {
+      add_runs(spec, st, registry, opt, i, p, study);
+      point_of_run.resize(study.runs.size(), i);
+    } catch (const InputError& err) {
+      fail(p.e, err.what(), true, spec.failed);
+      p.done = true;
+      done(i, p.e);
+    }
   }
-  e.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return e;
+  auto finished = [&](std::size_t run, const RunOutcome& o) {
+    Point& p = ps[point_of_run[run]];
+    p.outcomes[run - p.first] = o;
+    if (++p.ended < p.outcomes.size()) return;
+    score_point(spec, st, p);
+    p.done = true;
+    done(point_of_run[run], p.e);
+  };
+  auto fail_rest = [&](const std::string& why, bool input_error) {
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (!ps[i].done) {
+        fail(ps[i].e, why, input_error, spec.failed);
+        ps[i].done = true;
+        done(i, ps[i].e);
+      }
+  };
+  std::error_code ec;
+  if (!study.runs.empty()) {
+    StudyOptions so = study_options(opt);
+    so.figures = false;
+    so.finished = finished;
+    try {
+      run_study(study, registry, so);
+    } catch (const StudyTasksFailed& f) {  // its logs stay: the message names them
+      throw RuntimeError(tasks_failed_text(f));
+    } catch (const StudyInterrupted&) {
+      fs::remove_all(logs_dir, ec);
+      throw;
+    } catch (const InputError& err) {  // e.g. a metric's signal is not logged
+      fail_rest(err.what(), true);
+    } catch (const RuntimeError& err) {
+      fail_rest(err.what(), false);
+    }
+  }
+  fs::remove_all(logs_dir, ec);
+  fail_rest("no outcome", false);  // not reached: every run has one by now
+  std::vector<Evaluation> out;
+  for (auto& p : ps) out.push_back(std::move(p.e));
+  return out;
 }
 
 }  // namespace aidrive

@@ -148,8 +148,8 @@ std::vector<RunOutcome> validate(const TuneSpec& spec, const TuneResult& r,
       study.runs.push_back(std::move(run));
     }
   (void)r;
-  StudyOptions so;
-  so.jobs = opt.jobs;
+  StudyOptions so = study_options(opt);  // on the tune's executor: --on slurm, one array
+  so.stop = nullptr;
   so.figures = figures;
   so.progress = [&](const std::string& line) {
     if (opt.message && line.rfind("warning", 0) == 0) opt.message(line);

@@ -64,7 +64,7 @@ if(TARGET aidrive_ros2)
   target_sources(test_ros2 PRIVATE ${PROJECT_SOURCE_DIR}/plant/ros/local_ros.cpp)
 endif()
 
-# `aidrive study --on slurm` on a one-node SLURM cluster of its own (docs/cluster.md), which
+# `aidrive study --on slurm` and `aidrive tune --on slurm` on a one-node SLURM cluster of its own (docs/cluster.md), which
 # tests/slurm/with_cluster.sh starts (scripts/slurm-local.sh) and always stops: one ctest for
 # all of test_slurm's cases, so that the cluster starts once. Only where SLURM is installed;
 # scripts/test.sh leaves it out of the sanitizer stage.
@@ -75,7 +75,7 @@ if(AIDRIVE_SBATCH AND AIDRIVE_SLURMCTLD)
   target_compile_options(test_slurm PRIVATE ${AIDRIVE_WARNINGS})
   target_link_libraries(test_slurm PRIVATE aidrive_test_main)
   add_dependencies(test_slurm aidrive)
-  set(slurm_test "slurm: on a one-node cluster a study equals the local run byte for byte, a failed task is reported and retried alone, Ctrl-C cancels and resumes")
+  set(slurm_test "slurm: on a one-node cluster a study equals the local run byte for byte, a failed task is reported and retried alone, Ctrl-C cancels and resumes, and a tune ends as the local one")
   add_test(NAME "${slurm_test}"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/with_cluster.sh ${PROJECT_SOURCE_DIR} 240
                    $<TARGET_FILE:test_slurm>

@@ -377,32 +377,59 @@ int cmd_plot(const std::vector<std::string>& logs, const std::string& signals,
   return 0;
 }
 
+// The default of -j: every core.
+int default_jobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+// Where the runs of `aidrive study` and `aidrive tune` execute (--on and the SLURM options).
+struct ExecutorCli {
+  std::string on = "local";
+  SlurmOptions slurm;
+};
+
 // The options of `aidrive study`.
 struct StudyCli {
   int jobs = 0;
   std::string only;
   bool no_figures = false, retry_failed = false;
-  std::string on = "local";
-  SlurmOptions slurm;
+  ExecutorCli where;
   int task_shard = -1;  ///< the internal mode of a SLURM array task (hidden options)
   std::string task_of;  ///< ... and the study file it comes from, for the run records
 };
 
-// Where the runs execute, from --on and the SLURM options (which need --on slurm).
-void apply_executor(const StudyCli& cli, const std::vector<std::string>& plugins,
-                    StudyOptions& opt) {
+// --on and the SLURM options, the same for study and tune; `on_help` says what runs where.
+void add_executor_options(CLI::App* cmd, ExecutorCli& cli, const std::string& on_help) {
+  cmd->add_option("--on", cli.on, on_help)->check(CLI::IsMember({"local", "slurm"}));
+  cmd->add_option("--partition", cli.slurm.partition,
+                  "SLURM partition (default: the cluster's default)");
+  cmd->add_option("--max-parallel", cli.slurm.max_parallel,
+                  "SLURM: at most N tasks running at once (the array's %N; default: no limit)");
+  cmd->add_option("--runs-per-task", cli.slurm.runs_per_task,
+                  "SLURM: consecutive runs per array task (default 1)");
+  cmd->add_option("--sbatch", cli.slurm.sbatch,
+                  "SLURM: one more sbatch argument, passed on as given, e.g. "
+                  "--sbatch=--time=00:10:00 --sbatch=--mem-per-cpu=2G; repeatable")
+      ->allow_extra_args(false);
+  cmd->add_option("--slurm-aidrive", cli.slurm.aidrive,
+                  "SLURM: the aidrive the tasks run (default: this executable's absolute path; "
+                  "a bare name is looked up in the nodes' PATH)");
+}
+
+// Where the runs execute, from --on and the SLURM options (which need --on slurm, except
+// in a SLURM task, which gets --runs-per-task).
+void apply_executor(const ExecutorCli& cli, const std::vector<std::string>& plugins, bool task,
+                    Executor& executor, SlurmOptions& slurm) {
   const bool slurm_options = !cli.slurm.partition.empty() || cli.slurm.max_parallel != 0 ||
                              cli.slurm.runs_per_task != 1 || !cli.slurm.sbatch.empty() ||
                              !cli.slurm.aidrive.empty();
-  if (cli.on != "slurm" && cli.task_shard < 0 && slurm_options)
+  if (cli.on != "slurm" && !task && slurm_options)
     throw InputError("--partition, --max-parallel, --runs-per-task, --sbatch and --slurm-aidrive "
                      "need --on slurm");
   if (cli.slurm.runs_per_task < 1 || cli.slurm.max_parallel < 0)
     throw InputError("--runs-per-task must be at least 1 and --max-parallel not negative");
   if (cli.on != "slurm") return;
-  opt.executor = Executor::slurm;
-  opt.slurm = cli.slurm;
-  for (const auto& p : plugins) opt.slurm.task_args.insert(opt.slurm.task_args.end(), {"--plugin", p});
+  executor = Executor::slurm;
+  slurm = cli.slurm;
+  for (const auto& p : plugins) slurm.task_args.insert(slurm.task_args.end(), {"--plugin", p});
 }
 
 int cmd_study(const std::string& file, const std::vector<std::string>& sets,
@@ -416,13 +443,12 @@ int cmd_study(const std::string& file, const std::vector<std::string>& sets,
     if (diagrams.insert(r.diagram).second)
       for (const auto& ref : diagram_plugins(r.diagram)) load_plugin(ref, registry);
   StudyOptions opt;
-  opt.jobs = cli.jobs > 0 ? cli.jobs
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.jobs = cli.jobs > 0 ? cli.jobs : default_jobs();
   opt.figures = !cli.no_figures;
   opt.only = cli.only;
   opt.overrides = parse_overrides(sets);
   opt.retry_failed = cli.retry_failed;
-  apply_executor(cli, plugins, opt);
+  apply_executor(cli.where, plugins, cli.task_shard >= 0, opt.executor, opt.slurm);
   // Ctrl-C (or scancel's SIGTERM): finished runs keep their outcomes; exit 130.
   opt.stop = &g_stop;
   std::signal(SIGINT, on_signal);
@@ -446,7 +472,7 @@ int cmd_study(const std::string& file, const std::vector<std::string>& sets,
       // One SLURM array task: its runs on the CPUs SLURM gave it; no report.
       const char* cpus = std::getenv("SLURM_CPUS_PER_TASK");
       opt.jobs = cli.jobs > 0 ? cli.jobs : std::max(1, cpus ? std::atoi(cpus) : 1);
-      run_study_shard(study, registry, opt, cli.task_shard, cli.slurm.runs_per_task);
+      run_study_shard(study, registry, opt, cli.task_shard, cli.where.slurm.runs_per_task);
       return 0;
     }
     outcomes = run_study(study, registry, opt);
@@ -473,7 +499,7 @@ int cmd_fit(const std::string& file, const std::vector<std::string>& plugins, in
   const FitSpec spec = load_fit(file);
   Registry registry = make_registry(plugins, spec.diagram);
   FitOptions opt;
-  opt.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.jobs = jobs > 0 ? jobs : default_jobs();
   opt.figures = !no_figures;
   opt.out = out;
   opt.progress = [](const std::string& line) { std::cout << line << std::endl; };
@@ -539,7 +565,7 @@ int cmd_stability(const std::string& file, const std::vector<std::string>& sets,
 // one (the report names it), 130 when interrupted (journal kept: --resume continues).
 int cmd_tune(const std::string& file, const std::vector<std::string>& sets,
              const std::vector<std::string>& plugins, int jobs, bool resume, double budget_scale,
-             bool no_figures) {
+             bool no_figures, const ExecutorCli& where) {
   TuneSpec spec = load_tune(file);
   Registry registry = make_registry(plugins, "");
   std::set<std::string> diagrams;
@@ -547,7 +573,8 @@ int cmd_tune(const std::string& file, const std::vector<std::string>& sets,
     if (diagrams.insert(s.diagram).second)
       for (const auto& ref : diagram_plugins(s.diagram)) load_plugin(ref, registry);
   TuneOptions opt;
-  opt.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  opt.jobs = jobs > 0 ? jobs : default_jobs();
+  apply_executor(where, plugins, false, opt.executor, opt.slurm);
   opt.resume = resume;
   if (!(budget_scale > 0)) throw InputError("--budget-scale must be positive");
   opt.budget_scale = budget_scale;
@@ -704,23 +731,9 @@ int main(int argc, char** argv) {
                   "run only the selected runs without an outcome (<logs>/<run>/outcome.yaml) "
                   "for their current diagram, overrides and metrics: those of failed or "
                   "cancelled SLURM tasks, or not reached before Ctrl-C; then write the report");
-  study->add_option("--on", study_cli.on,
-                    "where the runs execute: local (threads of this process; default) or slurm "
-                    "(one job array; sbatch, scontrol and scancel on PATH)")
-      ->check(CLI::IsMember({"local", "slurm"}));
-  study->add_option("--partition", study_cli.slurm.partition,
-                    "SLURM partition (default: the cluster's default)");
-  study->add_option("--max-parallel", study_cli.slurm.max_parallel,
-                    "SLURM: at most N tasks running at once (the array's %N; default: no limit)");
-  study->add_option("--runs-per-task", study_cli.slurm.runs_per_task,
-                    "SLURM: consecutive runs per array task (default 1)");
-  study->add_option("--sbatch", study_cli.slurm.sbatch,
-                    "SLURM: one more sbatch argument, passed on as given, e.g. "
-                    "--sbatch=--time=00:10:00 --sbatch=--mem-per-cpu=2G; repeatable")
-      ->allow_extra_args(false);
-  study->add_option("--slurm-aidrive", study_cli.slurm.aidrive,
-                    "SLURM: the aidrive the tasks run (default: this executable's absolute path; "
-                    "a bare name is looked up in the nodes' PATH)");
+  add_executor_options(study, study_cli.where,
+                       "where the runs execute: local (threads of this process; default) or "
+                       "slurm (one job array; sbatch, scontrol and scancel on PATH)");
   // The internal mode of one array task (analysis/study_slurm.cpp writes its command line).
   study->add_option("--task-shard", study_cli.task_shard)->group("");
   study->add_option("--task-of", study_cli.task_of)->group("");
@@ -782,11 +795,15 @@ int main(int argc, char** argv) {
   int tune_jobs = 0;  // its own options: independent of the other subcommands'
   bool resume = false, tune_no_figures = false;
   double budget_scale = 1;
+  ExecutorCli tune_where;
   auto* tune = app.add_subcommand(
       "tune",
       "Tune diagram parameters to a specification (docs/tuning-auto.md): stage by stage, "
       "NLopt (a seeded global phase, then a local one) minimises a weighted sum of study "
-      "metrics over scenarios, constraints as a penalty. Writes OUT/journal.csv as it goes, "
+      "metrics over scenarios, constraints as a penalty. The points NLopt asks for without "
+      "needing each other's values (the global phase's population) are simulated as one "
+      "batch: all their runs at once, here or as one SLURM job array (--on slurm). Writes "
+      "OUT/journal.csv as it goes, "
       "OUT/tuned.yaml, the report (default OUT/REPORT.md) with the convergence and before/after "
       "figures, and the "
       "validation of start and tuned values on every scenario. Exit 0 when every constraint "
@@ -795,8 +812,9 @@ int main(int argc, char** argv) {
   tune->add_option("file", file, "tune file (YAML)")->required();
   tune->add_option("--set", sets, "override applied to every scenario, as for run")->take_all();
   tune->add_option("-j,--jobs", tune_jobs,
-                   "runs of one evaluation (its scenarios and seeds) in parallel (default: "
-                   "number of cores); evaluations themselves run one after another");
+                   "runs of one batch (every scenario and seed of each of its evaluations) in "
+                   "parallel (default: number of cores; not passed to SLURM tasks); the result "
+                   "does not depend on it");
   tune->add_flag("--resume", resume,
                  "continue from OUT/journal.csv: journaled evaluations are replayed (same "
                  "parameters, same result, no simulation), the rest is simulated");
@@ -805,6 +823,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   tune->add_flag("--no-figures", tune_no_figures, "skip the figures");
   tune->add_option("--plugin", plugins, plugin_help)->allow_extra_args(false);
+  add_executor_options(tune, tune_where,
+                       "where the runs execute: local (threads of this process; default) or "
+                       "slurm (each batch of evaluations, and the validation, one job array; "
+                       "sbatch, scontrol and scancel on PATH; docs/cluster.md)");
 #endif
 
   try {
@@ -832,7 +854,9 @@ int main(int argc, char** argv) {
 #endif
     if (*stability) code = cmd_stability(file, sets, plugins, at, json, figure, max_modes, threshold, scan);
 #ifdef AIDRIVE_WITH_TUNE
-    if (*tune) code = cmd_tune(file, sets, plugins, tune_jobs, resume, budget_scale, tune_no_figures);
+    if (*tune)
+      code = cmd_tune(file, sets, plugins, tune_jobs, resume, budget_scale, tune_no_figures,
+                      tune_where);
 #endif
   } catch (const InputError& e) {
     std::cerr << "aidrive: error: " << e.what() << "\n";

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -77,7 +78,47 @@ std::pair<double, double> grid_minimum(F f, int points, double lo, double hi) {
   return best;
 }
 
+// The journal's rows without their wall time, sorted (rows of one batch are written in
+// the order their evaluations end).
+std::vector<std::string> journal_rows(const TuneSpec& spec) {
+  std::ifstream in(journal_path(spec));
+  std::vector<std::string> rows;
+  std::string line;
+  std::getline(in, line);  // the header: stage, index, phase, status, objective, penalised, wall
+  while (std::getline(in, line)) {
+    std::size_t at = 0;
+    for (int comma = 0; comma < 6; ++comma) at = line.find(',', at) + 1;
+    rows.push_back(line.substr(0, at) + line.substr(line.find(',', at)));
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
 }  // namespace
+
+TEST_CASE("tune simulates the global phase's population as one batch, and -j changes nothing",
+          "[analysis][tune]") {
+  const std::string dir = test::fresh_dir("tune_toy_batch");
+  const TuneSpec spec = toy_spec(dir, "", 24);
+  TuneOptions one;
+  one.jobs = 1;
+  const TuneResult r1 = run_tune(spec, test::all_blocks(), one);
+  const auto rows1 = journal_rows(spec);
+  TuneOptions two;
+  two.jobs = 2;
+  const TuneResult r2 = run_tune(spec, test::all_blocks(), two);
+  REQUIRE(r1.stages.size() == 1);
+  const StageResult& s = r1.stages[0];
+  // The start alone, CRS2's population (what the global phase's share leaves of it: 10
+  // points) together, then one point at a time.
+  INFO(s.simulated << " evaluations simulated in " << s.batches << " batches");
+  CHECK(s.simulated == static_cast<int>(rows1.size()));
+  CHECK(s.batches <= s.simulated - 9);
+  CHECK(r2.best == r1.best);
+  CHECK(r2.stages[0].best_so_far == s.best_so_far);
+  CHECK(r2.stages[0].batches == s.batches);
+  CHECK(journal_rows(spec) == rows1);
+}
 
 TEST_CASE("tune lands within 2 % of the toy's grid optimum within its budget",
           "[analysis][tune]") {

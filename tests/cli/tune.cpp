@@ -91,7 +91,19 @@ TEST_CASE("aidrive tune of a bad tune file exits 2 at its file:line", "[cli][tun
 TEST_CASE("aidrive tune --help tells the exit codes, the journal and --resume", "[cli][tune]") {
   const auto r = test::aidrive_cli("tune --help");
   CHECK(r.code == 0);
-  for (const char* s : {"--resume", "--budget-scale", "--jobs", "journal.csv", "3 when", "130"})
+  for (const char* s : {"--resume", "--budget-scale", "--jobs", "journal.csv", "3 when", "130",
+                        "batch", "--on", "--partition", "--max-parallel", "--runs-per-task",
+                        "--sbatch", "--slurm-aidrive"})
     CHECK(r.out.find(s) != std::string::npos);
+}
+
+TEST_CASE("aidrive tune's SLURM options without --on slurm are bad input (exit 2)",
+          "[cli][tune]") {
+  const std::string dir = test::fresh_dir("tune_slurm_options");
+  const auto r = test::aidrive_cli(
+      "tune " + toy_file(dir, "  - {metric: settling, max: 1.5}") + " --partition gpu 2>&1");
+  CHECK(r.code == 2);
+  CHECK(r.out.find("need --on slurm") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out/journal.csv"));  // nothing ran
 }
 #endif

@@ -1,8 +1,9 @@
-// `aidrive study --on slurm` on a real one-node SLURM cluster, which
-// tests/slurm/with_cluster.sh starts before this program and always stops after
-// it (SLURM_CONF names it). Tiny runs: the whole takes well under a minute.
+// `aidrive study --on slurm` and `aidrive tune --on slurm` on a real one-node SLURM
+// cluster, which tests/slurm/with_cluster.sh starts before this program and always
+// stops after it (SLURM_CONF names it). Tiny runs: the whole takes about a minute.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -150,4 +151,141 @@ TEST_CASE("Ctrl-C cancels the array, keeps the finished runs and --retry-failed 
   CHECK(resumed.out.find(fmt::format("{} of 4 runs ran now, {} kept their outcomes", 4 - kept,
                                      kept)) != std::string::npos);
   CHECK(fs::exists(s.csv));
+}
+
+namespace {
+
+struct TuneDir {
+  fs::path dir;
+  std::string file, journal;
+};
+
+// The toy tune (examples/tune/first_order_tune.yaml: two parameters, CRS2 then BOBYQA)
+// with a budget of `evaluations`, its outputs under a fresh temporary directory.
+TuneDir write_tune(const std::string& name, int evaluations) {
+  TuneDir t;
+  t.dir = fs::temp_directory_path() / ("aidrive_slurm_" + name);
+  fs::remove_all(t.dir);
+  fs::create_directories(t.dir);
+  t.file = (t.dir / "tune.yaml").string();
+  t.journal = (t.dir / "out/journal.csv").string();
+  std::string text = file_bytes(aidrive::test::source_path("examples/tune/first_order_tune.yaml"));
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+  };
+  replace("out: runs/tune/first_order", "out: " + (t.dir / "out").string());
+  replace("diagram: examples/tune/first_order.yaml",
+          "diagram: " + aidrive::test::source_path("examples/tune/first_order.yaml"));
+  replace("budget: {evaluations: 50}", fmt::format("budget: {{evaluations: {}}}", evaluations));
+  std::ofstream(t.file) << text;
+  return t;
+}
+
+// The journal's rows without the wall time, sorted (a batch's rows come as its
+// evaluations end).
+std::vector<std::string> journal_rows(const std::string& path) {
+  std::istringstream in(file_bytes(path));
+  std::vector<std::string> rows;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::size_t at = 0;
+    for (int comma = 0; comma < 6; ++comma) at = line.find(',', at) + 1;
+    rows.push_back(line.substr(0, at) + line.substr(line.find(',', at)));
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+// The "  path = value (start ...)" lines: the tuned values as printed.
+std::string tuned_values(const std::string& out) {
+  std::string lines;
+  std::istringstream in(out);
+  for (std::string l; std::getline(in, l);)
+    if (l.rfind("  layer.", 0) == 0) lines += l + "\n";
+  return lines;
+}
+
+int count_of(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("a tune through SLURM, a job array per batch, ends with the local tune's best point "
+          "and journal",
+          "[slurm][tune]") {
+  const TuneDir t = write_tune("tune", 8);
+  const auto local = aidrive_cli("tune " + t.file + " --no-figures -j 2 2>&1");
+  INFO(local.out);
+  REQUIRE((local.code == 0 || local.code == 3));
+  const auto rows = journal_rows(t.journal);
+  REQUIRE(rows.size() >= 5);
+  fs::remove_all(t.dir / "out");
+  const auto slurm = aidrive_cli("tune " + t.file + " --no-figures --on slurm 2>&1");
+  INFO(slurm.out);
+  CHECK(slurm.code == local.code);
+  CHECK(tuned_values(slurm.out) == tuned_values(local.out));
+  CHECK(!tuned_values(slurm.out).empty());
+  CHECK(journal_rows(t.journal) == rows);
+  // Fewer arrays than evaluations (the global phase's points went as one), plus the
+  // validation's.
+  const int arrays = count_of(slurm.out, " tasks of up to 1 runs");
+  CHECK(arrays >= 3);
+  CHECK(arrays < static_cast<int>(rows.size()) + 1);
+}
+
+TEST_CASE("a tune whose SLURM task fails names the run and its log, exit 1", "[slurm][tune]") {
+  const TuneDir t = write_tune("tune_fail", 8);
+  const auto r =
+      aidrive_cli("tune " + t.file + " --no-figures --on slurm --slurm-aidrive /bin/false 2>&1");
+  INFO(r.out);
+  CHECK(r.code == 1);
+  const std::string job = job_of(r.out);
+  REQUIRE(!job.empty());
+  const std::string log = (t.dir / "out/evaluation-0/slurm").string() + "/job-" + job + "_0.log";
+  CHECK(r.out.find("run 'p0-step': task 0 of job " + job + ": FAILED, exit code 1, log " + log) !=
+        std::string::npos);
+  CHECK(fs::exists(log));
+  CHECK(r.out.find("--resume") != std::string::npos);
+}
+
+TEST_CASE("Ctrl-C of a tune on SLURM cancels the array, keeps a consistent journal, and "
+          "--resume ends as an uninterrupted tune",
+          "[slurm][tune]") {
+  const TuneDir t = write_tune("tune_interrupt", 10);
+  // Runs paced by the wall clock (0.6 s each), one task at a time: at the signal the
+  // global phase's batch of 4 is under way.
+  const std::string sets = " --set time.duration=0.6";
+  const auto reference = aidrive_cli("tune " + t.file + " --no-figures -j 2" + sets + " 2>&1");
+  INFO(reference.out);
+  REQUIRE((reference.code == 0 || reference.code == 3));
+  const auto rows = journal_rows(t.journal);
+  fs::remove_all(t.dir / "out");
+  const std::string slurm = " --no-figures --on slurm --max-parallel 1" + sets +
+                            " --set time.clock=wall";
+  const auto stopped =
+      aidrive_cli("tune " + t.file + slurm + " 2>&1", "timeout --preserve-status -s INT 4");
+  INFO(stopped.out);
+  CHECK(stopped.code == 130);
+  CHECK(stopped.out.find("slurm: interrupted: scancel") != std::string::npos);
+  CHECK(stopped.out.find("--resume` continues") != std::string::npos);
+  // Every journaled row is whole and one of the uninterrupted tune's.
+  const auto kept = journal_rows(t.journal);
+  CHECK(kept.size() >= 1);
+  CHECK(kept.size() < rows.size());
+  for (const auto& row : kept) CHECK(std::binary_search(rows.begin(), rows.end(), row));
+  const auto resumed = aidrive_cli("tune " + t.file + slurm + " --resume 2>&1");
+  INFO(resumed.out);
+  CHECK(resumed.code == reference.code);
+  CHECK(resumed.out.find(fmt::format("resuming: {} journaled evaluations", kept.size())) !=
+        std::string::npos);
+  CHECK(resumed.out.find(fmt::format("{} evaluations simulated", rows.size() - kept.size())) !=
+        std::string::npos);
+  CHECK(journal_rows(t.journal) == rows);
+  CHECK(tuned_values(resumed.out) == tuned_values(reference.out));
 }
