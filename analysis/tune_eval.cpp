@@ -357,9 +357,7 @@ std::vector<Evaluation> evaluate_batch(const TuneSpec& spec, int stage,
       throw;
     } catch (const InputError& err) {  // e.g. a metric's signal is not logged
       fail_rest(err.what(), true);
-    } catch (const RuntimeError& err) {
-      fail_rest(err.what(), false);
-    }
+    }  // other errors (sbatch failed, a file not written) end the tune
   }
   fs::remove_all(logs_dir, ec);
   fail_rest("no outcome", false);  // not reached: every run has one by now

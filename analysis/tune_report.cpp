@@ -152,7 +152,8 @@ std::vector<RunOutcome> validate(const TuneSpec& spec, const TuneResult& r,
   so.stop = nullptr;
   so.figures = figures;
   so.progress = [&](const std::string& line) {
-    if (opt.message && line.rfind("warning", 0) == 0) opt.message(line);
+    if (opt.message && (line.rfind("warning", 0) == 0 || line.rfind("slurm:", 0) == 0))
+      opt.message(line);
   };
   return run_study(study, registry, so);
 }

@@ -2,6 +2,7 @@
 // binding constraint named, 2 bad input), the outputs and a --help that tells them.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -95,6 +96,20 @@ TEST_CASE("aidrive tune --help tells the exit codes, the journal and --resume", 
                         "batch", "--on", "--partition", "--max-parallel", "--runs-per-task",
                         "--sbatch", "--slurm-aidrive"})
     CHECK(r.out.find(s) != std::string::npos);
+}
+
+TEST_CASE("aidrive tune --on slurm without sbatch is a runtime error, not failed evaluations",
+          "[cli][tune]") {
+  const std::string dir = test::fresh_dir("tune_no_sbatch");
+  const auto r = test::aidrive_cli(
+      "tune " + toy_file(dir, "  - {metric: settling, max: 1.5}") + " --on slurm 2>&1",
+      "env PATH=/nonexistent");
+  INFO(r.out);
+  CHECK(r.code == 1);
+  CHECK(r.out.find("sbatch") != std::string::npos);
+  // The journal holds its header only: no evaluation was taken for a failed one.
+  const std::string journal = test::file_bytes(dir + "/out/journal.csv");
+  CHECK(std::count(journal.begin(), journal.end(), '\n') == 1);
 }
 
 TEST_CASE("aidrive tune's SLURM options without --on slurm are bad input (exit 2)",

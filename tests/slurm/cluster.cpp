@@ -279,7 +279,9 @@ TEST_CASE("Ctrl-C of a tune on SLURM cancels the array, keeps a consistent journ
   CHECK(kept.size() >= 1);
   CHECK(kept.size() < rows.size());
   for (const auto& row : kept) CHECK(std::binary_search(rows.begin(), rows.end(), row));
-  const auto resumed = aidrive_cli("tune " + t.file + slurm + " --resume 2>&1");
+  // Resumed unpaced (the clock paces the runs, it does not change them): faster.
+  const auto resumed =
+      aidrive_cli("tune " + t.file + " --no-figures --on slurm" + sets + " --resume 2>&1");
   INFO(resumed.out);
   CHECK(resumed.code == reference.code);
   CHECK(resumed.out.find(fmt::format("resuming: {} journaled evaluations", kept.size())) !=
