@@ -290,7 +290,9 @@ class StageRun {
     const double wall = std::chrono::duration<double>(Clock::now() - t0_).count();
     const double rate = result_.evaluations / std::max(wall, 1e-9);
     std::string eta;
-    if (max_evals_ > 0)
+    if (result_.evaluations == 0)
+      eta = "";  // no rate yet (the start's batch)
+    else if (max_evals_ > 0)
       eta = fmt::format(", ETA {:.0f} s", (max_evals_ - result_.evaluations) / std::max(rate, 1e-9));
     else if (seconds_ > 0)
       eta = fmt::format(", ETA {:.0f} s", std::max(0.0, seconds_ - wall));

@@ -602,7 +602,7 @@ int cmd_tune(const std::string& file, const std::vector<std::string>& sets,
   std::cout << fmt::format("tune '{}': {} evaluations simulated in {:.1f} s; journal: {}\n",
                            spec.name, r.simulated, wall, journal_path(spec));
   if (r.interrupted) {
-    std::cerr << "aidrive: interrupted; the journal is complete up to the last evaluation: "
+    std::cerr << "aidrive: interrupted; the journal holds every evaluation that ended: "
                  "`aidrive tune " << file << " --resume` continues\n";
     return 130;
   }
