@@ -274,48 +274,55 @@ void parse_flow(const Params& p, LayerModel& m, bool weighted) {
                     : Eigen::VectorXd::Ones(m.len(m.n_x));
 }
 
+namespace {
+
+// One of the layer's maps with its precision: `n_<x>` with `G_<x>`, `G_<x>_kinematics`
+// or the expressions `g_<x>`, and pi_<x> from `pi_<x>`/`sigma_<x>` if `weighted`, else
+// ones; `required`: its absence is an error. Returns n_<x> (0 when absent).
+int parse_weighted_map(const Params& p, const LayerModel& m, const std::string& x, bool weighted,
+                       bool required, Eigen::MatrixXd& G, std::shared_ptr<const expr::Program>& g,
+                       Eigen::VectorXd& pi) {
+  const std::string n_name = "n_" + x, G_name = "G_" + x;
+  const int n = parse_map(p, n_name, "g_" + x, G_name, m.n_x, G, g);
+  if (required)
+    p.require(n > 0, n_name,
+              fmt::format("give {}, {}, {}_kinematics or g_{}", n_name, G_name, G_name, x));
+  if (n > 0)
+    pi = weighted ? parse_precision(p, "pi_" + x, "sigma_" + x, n, m.order)
+                  : Eigen::VectorXd::Ones(m.len(n));
+  return n;
+}
+
+}  // namespace
+
 void parse_sensory(const Params& p, LayerModel& m, bool weighted, bool required) {
-  m.n_y = parse_map(p, "n_y", "g_y", "G_y", m.n_x, m.G_y, m.g_y);  // eq. 2.2
-  if (required) p.require(m.n_y > 0, "n_y", "give n_y, G_y, G_y_kinematics or g_y");
-  if (m.n_y > 0)
-    m.pi_y = weighted ? parse_precision(p, "pi_y", "sigma_y", m.n_y, m.order)
-                      : Eigen::VectorXd::Ones(m.len(m.n_y));
+  m.n_y = parse_weighted_map(p, m, "y", weighted, required, m.G_y, m.g_y, m.pi_y);  // eq. 2.2
 }
 
 void parse_causal(const Params& p, LayerModel& m, bool weighted, bool required) {
-  m.n_v = parse_map(p, "n_v", "g_v", "G_v", m.n_x, m.G_v, m.g_v);  // eq. 5.2
-  if (required) p.require(m.n_v > 0, "n_v", "give n_v, G_v, G_v_kinematics or g_v");
-  if (m.n_v > 0)
-    m.pi_v = weighted ? parse_precision(p, "pi_v", "sigma_v", m.n_v, m.order)
-                      : Eigen::VectorXd::Ones(m.len(m.n_v));
+  m.n_v = parse_weighted_map(p, m, "v", weighted, required, m.G_v, m.g_v, m.pi_v);  // eq. 5.2
 }
 
 LayerModel parse_layer_model(const Params& p) {
-  LayerModel m;
-  m.n_x = parse_count(p, "n_x");
-  m.order = parse_order(p);
-  m.f = parse_dynamics(p, m.n_x);  // f(mu, eta) replaces the attractor (eta - mu)/tau
-  m.tau = parse_tau(p);
+  LayerModel m = parse_model_base(p);
+  parse_flow(p, m, true);
   m.kappa_x = p.number("kappa_x", 1.0);
   p.require(m.kappa_x >= 0, "kappa_x", "must not be negative");
-  m.pi_x = parse_precision(p, "pi_x", "sigma_x", m.n_x, m.order);
   m.mu_x0 = generalized_initial(p, "mu_x0", m.n_x, m.order);
 
   const bool kinematic = p.has("G_y_kinematics") || p.has("G_v_kinematics");
   unused_without(p, kinematic, {"r", "b", "alpha"}, "G_y_kinematics or G_v_kinematics");
 
   // Observations (eq. 2.2).
-  m.n_y = parse_map(p, "n_y", "g_y", "G_y", m.n_x, m.G_y, m.g_y);
+  parse_sensory(p, m, true, false);
   unused_without(p, m.n_y > 0, {"pi_y", "sigma_y", "n_a", "dy_da", "dy_dv"},
                  "observations (n_y, G_y or G_y_kinematics)");
-  if (m.n_y > 0) m.pi_y = parse_precision(p, "pi_y", "sigma_y", m.n_y, m.order);
 
   // Causal states (eq. 5.2-5.4).
-  m.n_v = parse_map(p, "n_v", "g_v", "G_v", m.n_x, m.G_v, m.g_v);
+  parse_causal(p, m, true, false);
   unused_without(p, m.n_v > 0, {"pi_v", "sigma_v", "kappa_v", "c", "mu_v0", "dy_dv"},
                  "causal states (n_v, G_v or G_v_kinematics)");
   if (m.n_v > 0) {
-    m.pi_v = parse_precision(p, "pi_v", "sigma_v", m.n_v, m.order);
     m.kappa_v = p.number("kappa_v", 1.0);
     p.require(m.kappa_v >= 0, "kappa_v", "must not be negative");
     m.c = p.number("c", 1.0);
