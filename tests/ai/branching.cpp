@@ -4,9 +4,6 @@
 #include <fmt/format.h>
 
 #include <catch2/catch.hpp>
-#include <fstream>
-#include <functional>
-#include <iterator>
 #include <random>
 
 #include "blocks/ai/causal_state.hpp"
@@ -19,11 +16,6 @@ using namespace aidrive;
 using namespace aidrive::test;
 
 namespace {
-
-std::string read(const std::string& relative) {
-  std::ifstream in(source_path(relative));
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const std::size_t at = text.find(from);
@@ -52,35 +44,6 @@ double largest(const std::vector<double>& a) {
   return m;
 }
 
-double mean_over(const RunResult& r, const std::string& column, double t0, double t1) {
-  const auto& t = r.log.t();
-  const auto& c = r.log.column(column);
-  double s = 0.0;
-  int n = 0;
-  for (std::size_t k = 0; k < t.size(); ++k)
-    if (t[k] >= t0 && t[k] < t1) s += c[k], ++n;
-  REQUIRE(n > 0);
-  return s / n;
-}
-
-// Central finite difference of f at x, element by element.
-Eigen::VectorXd central_difference(const std::function<double(const Eigen::VectorXd&)>& f,
-                                   const Eigen::VectorXd& x) {
-  const double h = 1e-5;
-  Eigen::VectorXd g(x.size()), xp = x, xm = x;
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    xp[i] = x[i] + h;
-    xm[i] = x[i] - h;
-    g[i] = (f(xp) - f(xm)) / (2 * h);
-    xp[i] = xm[i] = x[i];
-  }
-  return g;
-}
-
-double relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return (a - b).norm() / std::max(1.0, b.norm());
-}
-
 }  // namespace
 
 TEST_CASE("a causal_state block with one child reproduces the joined two-layer controller to "
@@ -88,7 +51,7 @@ TEST_CASE("a causal_state block with one child reproduces the joined two-layer c
           "[ai][branching]") {
   // examples/two_layer.yaml with the top's causal states taken out into a block: the
   // same parameters, the top's eps_v gradient coming back on `causes`.
-  const std::string joined = read("examples/two_layer.yaml");
+  const std::string joined = source_text("examples/two_layer.yaml");
   std::string split = replaced(joined, "\nblocks:\n", R"(
 blocks:
   cs: {type: causal_state, n_x: 3, order: 3, G_v_kinematics: body_to_wheels, r: $r, b: $b,
@@ -188,11 +151,12 @@ TEST_CASE("a causal_state block's flow and message up are the gradients of F_v p
     Eigen::VectorXd D_mu = Eigen::VectorXd::Zero(n_v * L);  // D mu_v~ (eq. 2.6)
     D_mu.head(n_v * order) = mu_v.tail(n_v * order);
     const Eigen::VectorXd grad = (D_mu - dx) / kappa_v;
-    CHECK(relative_error(grad, central_difference(F, mu_v)) < 1e-6);
+    CHECK(relative_error(grad, central_difference(F, mu_v), 1.0) < 1e-6);
     const Eigen::VectorXd grad_x = cs.out("grad_mu_x");
-    CHECK(relative_error(grad_x, central_difference(
-                                     [&](const Eigen::VectorXd& mx) { return F_v(mu_v, mx); },
-                                     mu_x)) < 1e-6);
+    CHECK(relative_error(grad_x,
+                         central_difference(
+                             [&](const Eigen::VectorXd& mx) { return F_v(mu_v, mx); }, mu_x),
+                         1.0) < 1e-6);
     CHECK(cs.out("free_energy")[0] == Approx(F_v(mu_v, mu_x)).epsilon(1e-12));
     CHECK(cs.out("down0")[0] == mu_v[0]);
     CHECK(cs.out("down1")[0] == mu_v[1]);
@@ -215,7 +179,7 @@ TEST_CASE("a causal_state block with a nonlinear g_v sends up the exact gradient
     const Eigen::Vector2d eps(0.3 - mx[0] * std::cos(mx[1]), -0.2 - mx[0] * std::sin(mx[1]));
     return 0.5 * (2.0 * eps[0] * eps[0] + 0.5 * eps[1] * eps[1]);
   };
-  CHECK(relative_error(cs.out("grad_mu_x"), central_difference(F_v, mu_x)) < 1e-7);
+  CHECK(relative_error(cs.out("grad_mu_x"), central_difference(F_v, mu_x), 1.0) < 1e-7);
   CHECK(cs.out("free_energy")[0] == Approx(F_v(mu_x)).epsilon(1e-12));
 }
 
@@ -244,8 +208,8 @@ TEST_CASE("the branching Jackal example, its two branches tuned alike, is the hi
   // diagonal precisions), so two one-wheel layers fed by a causal_state block compute
   // the same numbers; a wrong share, a swapped message or a missing c would not.
   const std::vector<Override> pivot = {{"cmd.after", "[0, 0, 0.4]"}, {"time.duration", "4"}};
-  const RunResult h = run_yaml(read("diagrams/hierarchical.yaml"), pivot);
-  std::string branching = read("examples/branching_jackal.yaml");
+  const RunResult h = run_yaml(source_text("diagrams/hierarchical.yaml"), pivot);
+  std::string branching = source_text("examples/branching_jackal.yaml");
   const RunResult b = run_yaml(branching, pivot);
   REQUIRE(h.log.rows() == b.log.rows());
   for (int i = 0; i < 10; ++i) {
@@ -271,7 +235,7 @@ TEST_CASE("the branching Jackal example, its two branches tuned alike, is the hi
 
 TEST_CASE("the branching Jackal example drives the thesis' circle with its two wheel layers",
           "[ai][branching][examples]") {
-  const RunResult r = run_yaml(read("examples/branching_jackal.yaml"), {{"time.duration", "4"}});
+  const RunResult r = run_yaml(source_text("examples/branching_jackal.yaml"), {{"time.duration", "4"}});
   REQUIRE(r.stats.completed);
   // v = 0.2 m/s, omega = 0.4 rad/s; omega a little short as the thesis' hierarchical
   // controller is (its top's belief weighs the wheels against the prior, ch. 7).
@@ -282,3 +246,4 @@ TEST_CASE("the branching Jackal example drives the thesis' circle with its two w
   CHECK(mean_over(r, "right.mu_x[0]", 3, 4) == Approx(mean_over(r, "wheels.mu_v[1]", 3, 4)).margin(0.05));
   CHECK(mean_over(r, "plant.truth[4]", 3, 4) > mean_over(r, "plant.truth[3]", 3, 4) + 1.0);
 }
+

@@ -1,5 +1,6 @@
 #include "tests/ai/fixture.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace aidrive::test {
@@ -84,6 +85,23 @@ Eigen::MatrixXd random_matrix(std::mt19937& rng, int rows, int cols, double lo, 
   for (int j = 0; j < cols; ++j)
     for (int i = 0; i < rows; ++i) m(i, j) = d(rng);
   return m;
+}
+
+Eigen::VectorXd central_difference(const std::function<double(const Eigen::VectorXd&)>& f,
+                                   const Eigen::VectorXd& x) {
+  const double h = 1e-5;
+  Eigen::VectorXd g(x.size()), xp = x, xm = x;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    xp[i] = x[i] + h;
+    xm[i] = x[i] - h;
+    g[i] = (f(xp) - f(xm)) / (2 * h);
+    xp[i] = xm[i] = x[i];
+  }
+  return g;
+}
+
+double relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& reference, double floor) {
+  return (a - reference).norm() / std::max(reference.norm(), floor);
 }
 
 }  // namespace aidrive::test

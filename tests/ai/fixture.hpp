@@ -2,6 +2,7 @@
 // drives one block the way the engine does (sizes, configure, state, calls).
 #pragma once
 
+#include <functional>
 #include <initializer_list>
 #include <memory>
 #include <random>
@@ -47,5 +48,14 @@ class Driver {
 Eigen::VectorXd random_vector(std::mt19937& rng, int n, double lo = -1.0, double hi = 1.0);
 Eigen::MatrixXd random_matrix(std::mt19937& rng, int rows, int cols, double lo = -1.0,
                               double hi = 1.0);
+
+/// Central finite difference (step 1e-5) of f at x, element by element: the
+/// reference for every analytic gradient.
+Eigen::VectorXd central_difference(const std::function<double(const Eigen::VectorXd&)>& f,
+                                   const Eigen::VectorXd& x);
+/// |a - reference| / max(|reference|, floor) (2-norms): relative, or absolute where
+/// the reference is smaller than `floor`.
+double relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& reference,
+                      double floor = 1e-300);
 
 }  // namespace aidrive::test

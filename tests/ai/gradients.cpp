@@ -12,8 +12,10 @@
 #include "tests/ai/fixture.hpp"
 
 using namespace aidrive;
+using aidrive::test::central_difference;
 using aidrive::test::random_matrix;
 using aidrive::test::random_vector;
+using aidrive::test::relative_error;
 
 namespace {
 
@@ -42,24 +44,6 @@ double F_of(const LayerModel& m, const Eigen::VectorXd& mu_x, const Eigen::Vecto
   LayerWork w(m);
   layer_errors(m, mu_x, mu_v, eta, y, w);
   return layer_free_energy(m, w);
-}
-
-// Central finite difference of f at x, element by element.
-Eigen::VectorXd central_difference(const std::function<double(const Eigen::VectorXd&)>& f,
-                                   const Eigen::VectorXd& x) {
-  const double h = 1e-5;
-  Eigen::VectorXd g(x.size()), xp = x, xm = x;
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    xp[i] = x[i] + h;
-    xm[i] = x[i] - h;
-    g[i] = (f(xp) - f(xm)) / (2 * h);
-    xp[i] = xm[i] = x[i];
-  }
-  return g;
-}
-
-double relative_error(const Eigen::VectorXd& analytic, const Eigen::VectorXd& numeric) {
-  return (analytic - numeric).norm() / std::max(analytic.norm(), 1e-300);
 }
 
 }  // namespace

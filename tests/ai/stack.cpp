@@ -15,13 +15,6 @@ using namespace aidrive::test;
 
 namespace {
 
-std::string read(const std::string& relative) {
-  std::ifstream in(source_path(relative));
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 double last(const RunResult& r, const std::string& column) {
   return r.log.column(column).back();
 }
@@ -63,7 +56,7 @@ TEST_CASE(
 TEST_CASE("the two-layer example also runs with continuous layers integrated by CVODE",
           "[ai][examples][stack]") {
   // Drop the layers' `rate: 500`: beliefs, causal states and actions become continuous states.
-  std::string yaml = read("examples/two_layer.yaml");
+  std::string yaml = source_text("examples/two_layer.yaml");
   for (std::size_t at; (at = yaml.find("\n    rate: 500")) != std::string::npos;)
     yaml.erase(at, std::string("\n    rate: 500").size());
   REQUIRE(yaml.find("rate: 500") == std::string::npos);

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <regex>
 #include <stdexcept>
 
@@ -115,6 +117,31 @@ LogDifference largest_difference(const MemoryLog& reference, const MemoryLog& ot
 
 std::string source_path(const std::string& relative) {
   return std::string(AIDRIVE_SOURCE_DIR) + "/" + relative;
+}
+
+std::string source_text(const std::string& relative) {
+  std::ifstream in(source_path(relative));
+  if (!in) throw std::runtime_error("source_text: cannot read " + source_path(relative));
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+double mean_over(const RunResult& r, const std::string& column, double t0, double t1) {
+  const auto& t = r.log.t();
+  const auto& c = r.log.column(column);
+  double s = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= t0 && t[k] < t1) s += c[k], ++n;
+  if (n == 0)
+    throw std::runtime_error(fmt::format("mean_over: no row of '{}' in [{}, {})", column, t0, t1));
+  return s / n;
+}
+
+double value_at(const RunResult& r, const std::string& column, double t) {
+  const auto& ts = r.log.t();
+  for (std::size_t k = 0; k < ts.size(); ++k)
+    if (ts[k] >= t) return r.log.column(column)[k];
+  throw std::runtime_error(fmt::format("value_at: no row of '{}' at t >= {}", column, t));
 }
 
 }  // namespace aidrive::test

@@ -52,5 +52,12 @@ Params mutated(Params p);
 
 /// Path of a file in the source tree.
 std::string source_path(const std::string& relative);
+/// The text of the source tree's file `relative` (a diagram to edit before running it).
+std::string source_text(const std::string& relative);
+
+/// Mean of a logged column over the rows with t0 <= t < t1 (at least one row required).
+double mean_over(const RunResult& r, const std::string& column, double t0, double t1);
+/// The value of a logged column at the first row with time >= t (such a row required).
+double value_at(const RunResult& r, const std::string& column, double t);
 
 }  // namespace aidrive::test
