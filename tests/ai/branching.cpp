@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <catch2/catch.hpp>
+#include <limits>
 #include <random>
 
 #include "blocks/ai/causal_state.hpp"
@@ -247,3 +248,110 @@ TEST_CASE("the branching Jackal example drives the thesis' circle with its two w
   CHECK(mean_over(r, "plant.truth[4]", 3, 4) > mean_over(r, "plant.truth[3]", 3, 4) + 1.0);
 }
 
+namespace {
+
+// examples/two_layer.yaml with the top's causal states in causal_state blocks whose
+// G_v is written out (rows of body_to_wheels, eq. 4.6): `causal` is the blocks, the
+// wires from them to the bottom layer and back, and the signal that replaces top.down.
+RunResult two_layer_with(const std::string& causal, const std::string& wires,
+                         const std::string& down) {
+  std::string yaml = replaced(source_text("examples/two_layer.yaml"), "\nblocks:\n",
+                              "\nblocks:\n" + causal);
+  yaml = replaced(yaml, "  - top.down -> bottom.prior\n  - bottom.up -> top.below\n", wires);
+  yaml = replaced_all(yaml, "top.down", down);
+  std::vector<Override> taken_out = {{"time.duration", "3"}, {"top.external_causes", "true"}};
+  for (const char* name : {"G_v_kinematics", "r", "b", "sigma_v", "kappa_v", "c"})
+    taken_out.push_back({fmt::format("top.{}", name), "~"});
+  return run_yaml(yaml, taken_out);
+}
+
+// Row `wheel` (0 left, 1 right) of body_to_wheels for examples/two_layer.yaml's r, b.
+std::string wheel_row(int wheel) {
+  const double r = 0.098, b = 0.5621;
+  return fmt::format("[{:.17g}, 0, {:.17g}]", 1 / r, (wheel == 0 ? -1 : 1) * b / (2 * r));
+}
+
+// A causal_state block named `name` over the top's mu_x with the given rows of G_v.
+std::string causal_block(const std::string& name, const std::string& rows) {
+  return fmt::format("  {}: {{type: causal_state, n_x: 3, order: 3, G_v: [{}],\n"
+                     "       sigma_v: [1, 100, 1.0e4, 1.0e6], kappa_v: 10.0, c: 0.05, rate: 500}}\n",
+                     name, rows);
+}
+
+// Two one-wheel causal_state blocks, the bottom's prior their mux and its message up
+// split back by selectors; `mux_order` and `select` say which block goes where.
+RunResult muxed_two_layer(const std::string& mux_order, const std::string& select_left,
+                          const std::string& select_right) {
+  const std::string blocks =
+      causal_block("cs_left", wheel_row(0)) + causal_block("cs_right", wheel_row(1)) +
+      "  priors: {type: mux, sizes: [1, 1]}\n"
+      "  up_left: {type: selector, indices: [" + select_left + "]}\n"
+      "  up_right: {type: selector, indices: [" + select_right + "]}\n"
+      "  causes: {type: sum, signs: \"++\"}\n";
+  const std::string wires = mux_order +
+                            "  - priors.out -> bottom.prior\n"
+                            "  - bottom.up -> up_left.in\n  - bottom.up -> up_right.in\n"
+                            "  - up_left.out -> cs_left.below0\n"
+                            "  - up_right.out -> cs_right.below0\n"
+                            "  - top.mu_x -> cs_left.mu_x\n  - top.mu_x -> cs_right.mu_x\n"
+                            "  - cs_left.grad_mu_x -> causes.in1\n"
+                            "  - cs_right.grad_mu_x -> causes.in2\n"
+                            "  - causes.out -> top.causes\n";
+  return two_layer_with(blocks, wires, "priors.out");
+}
+
+const char* const mux_in_order =
+    "  - cs_left.down0 -> priors.in1\n  - cs_right.down0 -> priors.in2\n";
+const char* const mux_swapped =
+    "  - cs_right.down0 -> priors.in1\n  - cs_left.down0 -> priors.in2\n";
+
+// The columns the two diagrams share, each one's largest difference.
+double largest_column_difference(const RunResult& a, const RunResult& b) {
+  REQUIRE(a.log.rows() == b.log.rows());
+  double worst = 0.0;
+  for (const std::string col :
+       {"body.out[0]", "body.out[2]", "motors.out[0]", "motors.out[1]", "top.mu_x[0]",
+        "top.mu_x[2]", "top.mu_x[5]", "bottom.mu_x[0]", "bottom.mu_x[1]", "bottom.action[0]",
+        "bottom.action[1]", "bottom.free_energy[0]"}) {
+    INFO(col);
+    CHECK(largest(a.log.column(col)) > 1e-3);  // the run moved
+    worst = std::max(worst, largest_difference(a.log.column(col), b.log.column(col)));
+  }
+  return worst;
+}
+
+// How far a wrongly wired mux diagram is from `reference`: its largest column
+// difference, or infinity when it diverges (the engine stops it).
+double wrong_wiring_difference(const RunResult& reference, const std::string& mux_order,
+                               const std::string& select_left, const std::string& select_right) {
+  try {
+    return largest_column_difference(reference,
+                                     muxed_two_layer(mux_order, select_left, select_right));
+  } catch (const DivergenceError&) {
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a layer whose prior is a mux of two causal_state blocks, its message up split "
+          "back by selectors, is the layer fed by one block of both rows to 1e-9",
+          "[ai][branching]") {
+  // Diagonal Pi_v: each component of mu_v~ flows on its own row of G_v (eq. 5.2, 5.4),
+  // and dF_v/dmu_x~ (eq. 5.5) is the sum of the rows' parts, so the wheels' causal
+  // states in two blocks are the same equations as in one.
+  const RunResult one = two_layer_with(
+      causal_block("cs", wheel_row(0) + ", " + wheel_row(1)),
+      "  - cs.down0 -> bottom.prior\n  - bottom.up -> cs.below0\n"
+      "  - top.mu_x -> cs.mu_x\n  - cs.grad_mu_x -> top.causes\n",
+      "cs.down0");
+  const RunResult muxed = muxed_two_layer(mux_in_order, "0", "1");
+  CHECK(largest_column_difference(one, muxed) < 1e-9);
+  for (int i = 0; i < 2; ++i)
+    CHECK(largest_difference(one.log.column(fmt::format("cs.down0[{}]", i)),
+                             muxed.log.column(fmt::format("priors.out[{}]", i))) < 1e-9);
+  // Wired wrong, it is another controller (here one that diverges): the wheels'
+  // priors swapped in the mux, or each block given the other wheel's message.
+  CHECK(wrong_wiring_difference(one, mux_swapped, "0", "1") > 1e-2);
+  CHECK(wrong_wiring_difference(one, mux_in_order, "1", "0") > 1e-2);
+}
