@@ -72,6 +72,8 @@ struct Local {
     case Op::min: return a <= b ? a : b;
     case Op::max: return a >= b ? a : b;
     case Op::sincos: return std::sin(a);  // its first result; the tape stores both
+    case Op::end:
+    case Op::fused_first: break;
   }
   return 0.0;
 }
@@ -126,6 +128,8 @@ struct Local {
       const double s = std::sin(a), co = std::cos(a);
       return {s, co, -s};
     }
+    case Op::end:
+    case Op::fused_first: break;
   }
   return {0.0, 0.0, 0.0};
 }
@@ -510,6 +514,7 @@ Program Program::compile(const std::vector<std::string>& expressions, const Symb
   for (std::size_t r = 0; r < roots.size(); ++r) p.roots_.push_back(slot(roots[r], root_const[r]));
   p.fuse_sin_cos();
   p.build_tangent_program();
+  p.build_steps();
   return p;
 }
 
@@ -569,61 +574,164 @@ void Program::build_tangent_program() {
   }
 }
 
+namespace {
+
+// Its own function: there the compiler makes the two one sincos call, which it does
+// not next to the switch's other sin and cos cases.
+[[gnu::noinline]] void sin_and_cos(double a, double& sin_a, double& cos_a) {
+  const double s = std::sin(a), c = std::cos(a);
+  sin_a = s;
+  cos_a = c;
+}
+
+bool arithmetic(Op op) { return op == Op::add || op == Op::sub || op == Op::mul || op == Op::div; }
+
+// The superinstruction (a op1 b) op2 d (expr.hpp: fused_first + 4 op1 + op2).
+constexpr int fused(Op op1, Op op2) {
+  return static_cast<int>(Op::fused_first) + 4 * static_cast<int>(op1) + static_cast<int>(op2);
+}
+
+}  // namespace
+
+// The value pass's superinstructions: an arithmetic step whose only use is operand a
+// of another arithmetic step moves into it (slots are written once, so computing it
+// later gives the same number). The Jacobian keeps every step: it needs each one's
+// partials.
+void Program::fuse_value_steps() {
+  std::vector<int> uses(static_cast<std::size_t>(slots_), 0);
+  std::vector<int> producer(static_cast<std::size_t>(slots_), -1);
+  for (std::size_t i = 0; i + 1 < steps_.size(); ++i) {
+    const Step& s = steps_[i];
+    ++uses[static_cast<std::size_t>(s.a)];
+    if (!unary(s.op)) ++uses[static_cast<std::size_t>(s.b)];
+    producer[static_cast<std::size_t>(s.out)] = static_cast<int>(i);
+  }
+  for (int r : roots_) ++uses[static_cast<std::size_t>(r)];
+  std::vector<bool> absorbed(steps_.size(), false), fuses(steps_.size(), false);
+  std::vector<Step> fused_into(steps_.size());
+  for (std::size_t i = 0; i + 1 < steps_.size(); ++i) {
+    const Step& outer = steps_[i];
+    const int inner = producer[static_cast<std::size_t>(outer.a)];
+    if (!arithmetic(outer.op) || inner < 0 || outer.b == outer.a ||
+        uses[static_cast<std::size_t>(outer.a)] != 1)
+      continue;
+    const Step& in = steps_[static_cast<std::size_t>(inner)];
+    // (a step that has absorbed one stays whole: one superinstruction is two operations)
+    if (!arithmetic(in.op) || fuses[static_cast<std::size_t>(inner)]) continue;
+    absorbed[static_cast<std::size_t>(inner)] = true;
+    fuses[i] = true;
+    fused_into[i] = Step{static_cast<Op>(fused(in.op, outer.op)), in.a, in.b, outer.out, outer.b,
+                         outer.p, 0.0};
+  }
+  for (std::size_t i = 0; i < steps_.size(); ++i)
+    if (!absorbed[i]) value_steps_.push_back(fuses[i] ? fused_into[i] : steps_[i]);
+}
+
+void Program::build_steps() {
+  for (std::size_t i = 0; i < tape_.size(); ++i) {
+    const Instruction& ins = tape_[i];
+    const int p = partials_;
+    partials_ += 2;  // d out/d a at p, d out/d b at p + 1
+    steps_.push_back(Step{ins.op, ins.a, ins.b, ins.out, std::max(ins.out2, 0), p, ins.c});
+    for (int e = chain_begin_[i]; e < chain_begin_[i + 1]; ++e) {
+      const Chain& ch = chain_[static_cast<std::size_t>(e)];
+      // every entry of a slot's tangent is an entry of an operand's (deps are a union)
+      if (ch.a != 0) terms_.push_back({ch.dst, ch.a, p, 0});
+      if (ch.b != 0) terms_.push_back({ch.dst, ch.b, p + 1, ch.a != 0 ? ch.dst : 0});
+    }
+  }
+  steps_.push_back(Step{Op::end, 0, 0, 0, 0, 0, 0.0});
+  fuse_value_steps();
+  for (std::size_t r = 0; r < roots_.size(); ++r) {
+    const auto root = static_cast<std::size_t>(roots_[r]);
+    for (int d = dep_begin_[root]; d < dep_begin_[root + 1]; ++d) {
+      const int row = static_cast<int>(r), k = deps_[static_cast<std::size_t>(d)];
+      jacobian_entries_.push_back({row, k, row + k * outputs(), 1 + d});
+    }
+  }
+}
+
 Evaluator::Evaluator(std::shared_ptr<const Program> program)
     : program_(std::move(program)),
-      values_(static_cast<std::size_t>(program_->slots()), 0.0),
-      tangents_(program_->deps_.size() + 1, 0.0) {
+      values_(static_cast<std::size_t>(std::max(program_->slots(), 1)), 0.0),
+      tangents_(program_->deps_.size() + 1, 0.0),
+      partials_(static_cast<std::size_t>(program_->partials_), 0.0) {
   const Program& p = *program_;
   for (int i = 0; i < p.inputs_; ++i) tangents_[1 + static_cast<std::size_t>(i)] = 1.0;  // d input / d input
   std::copy(p.constants_.begin(), p.constants_.end(), values_.begin() + p.inputs_);
 }
 
+// One dispatch per instruction: a jump table on the op, no bound test (the tape
+// ends with Op::end), operands read straight from the slot array.
+// One flat jump table over every operation and superinstruction, no bound test (the
+// steps end with Op::end), operands read straight from the slot array (the array has
+// at least one slot, so the end step's reads are in it).
 void Evaluator::run_values() {
-  const Program& p = *program_;
   double* v = values_.data();
-  for (const Instruction& ins : p.tape_) {
-    if (ins.op == Op::sincos) {
-      const double a = v[ins.a];
-      v[ins.out] = std::sin(a);  // the compiler calls sincos once for the two
-      v[ins.out2] = std::cos(a);
-      continue;
+  for (const Program::Step* s = program_->value_steps_.data();; ++s) {
+    const double a = v[s->a], b = v[s->b];
+    double& o = v[s->out];
+    switch (static_cast<int>(s->op)) {
+      case static_cast<int>(Op::end): return;
+      case static_cast<int>(Op::sincos): sin_and_cos(a, o, v[s->out2]); break;
+      case fused(Op::add, Op::add): o = (a + b) + v[s->out2]; break;
+      case fused(Op::add, Op::sub): o = (a + b) - v[s->out2]; break;
+      case fused(Op::add, Op::mul): o = (a + b) * v[s->out2]; break;
+      case fused(Op::add, Op::div): o = (a + b) / v[s->out2]; break;
+      case fused(Op::sub, Op::add): o = (a - b) + v[s->out2]; break;
+      case fused(Op::sub, Op::sub): o = (a - b) - v[s->out2]; break;
+      case fused(Op::sub, Op::mul): o = (a - b) * v[s->out2]; break;
+      case fused(Op::sub, Op::div): o = (a - b) / v[s->out2]; break;
+      case fused(Op::mul, Op::add): o = (a * b) + v[s->out2]; break;
+      case fused(Op::mul, Op::sub): o = (a * b) - v[s->out2]; break;
+      case fused(Op::mul, Op::mul): o = (a * b) * v[s->out2]; break;
+      case fused(Op::mul, Op::div): o = (a * b) / v[s->out2]; break;
+      case fused(Op::div, Op::add): o = (a / b) + v[s->out2]; break;
+      case fused(Op::div, Op::sub): o = (a / b) - v[s->out2]; break;
+      case fused(Op::div, Op::mul): o = (a / b) * v[s->out2]; break;
+      case fused(Op::div, Op::div): o = (a / b) / v[s->out2]; break;
+      default: o = apply(s->op, a, b, s->c);
     }
-    v[ins.out] = apply(ins.op, v[ins.a], v[ins.b], ins.c);
   }
 }
 
 void Evaluator::values(double* out) {
   run_values();
-  for (std::size_t r = 0; r < program_->roots_.size(); ++r)
-    out[r] = values_[static_cast<std::size_t>(program_->roots_[r])];
+  const double* v = values_.data();
+  const int* roots = program_->roots_.data();
+  const int m = program_->outputs();
+  for (int r = 0; r < m; ++r) out[r] = v[roots[r]];
 }
 
 void Evaluator::jacobian(double* out, double* J, int ld) {
   const Program& p = *program_;
   double* v = values_.data();
-  double* T = tangents_.data();
-  const Program::Chain* chain = p.chain_.data();
-  const int* chain_end = p.chain_begin_.data() + 1;
-  for (const Instruction& ins : p.tape_) {
-    const Local l = differentiate(ins.op, v[ins.a], v[ins.b], ins.c);
-    v[ins.out] = l.v;
-    if (ins.op == Op::sincos) v[ins.out2] = l.pa;  // cos a
-    // chain rule on the entries the slot has: d s = pa d a + pb d b (T[0] = 0)
-    for (const Program::Chain* e_end = p.chain_.data() + *chain_end++; chain < e_end; ++chain)
-      T[chain->dst] = l.pa * T[chain->a] + l.pb * T[chain->b];
+  double* P = partials_.data();
+  for (const Program::Step* s = p.steps_.data(); s->op != Op::end; ++s) {
+    const Local l = differentiate(s->op, v[s->a], v[s->b], s->c);
+    v[s->out] = l.v;
+    if (s->op == Op::sincos) v[s->out2] = l.pa;  // cos a
+    P[s->p] = l.pa;
+    P[s->p + 1] = l.pb;
   }
+  // the chain rule, d s = pa d a + pb d b, on the entries each slot has (T[0] = 0)
+  double* T = tangents_.data();
+  const Program::Term* t = p.terms_.data();
+  for (const Program::Term* end = t + p.terms_.size(); t < end; ++t)
+    T[t->dst] = P[t->partial] * T[t->src] + T[t->acc];
   const int m = p.outputs(), n = p.inputs_;
   if (ld == m)  // zero J at once (one contiguous block), then write each output's entries
     std::fill_n(J, static_cast<std::ptrdiff_t>(m) * n, 0.0);
   else
     for (int k = 0; k < n; ++k) std::fill_n(J + static_cast<std::ptrdiff_t>(k) * ld, m, 0.0);
-  for (int r = 0; r < m; ++r) {
-    const int root = p.roots_[static_cast<std::size_t>(r)];
-    out[r] = v[root];
-    for (int d = p.dep_begin_[static_cast<std::size_t>(root)];
-         d < p.dep_begin_[static_cast<std::size_t>(root) + 1]; ++d)
-      J[r + static_cast<std::ptrdiff_t>(p.deps_[static_cast<std::size_t>(d)]) * ld] = T[1 + d];
-  }
+  const int* roots = p.roots_.data();
+  for (int r = 0; r < m; ++r) out[r] = v[roots[r]];
+  const Program::JacobianEntry* j = p.jacobian_entries_.data();
+  const Program::JacobianEntry* end = j + p.jacobian_entries_.size();
+  if (ld == m)  // J's entries at their offsets in the contiguous m x n block
+    for (; j < end; ++j) J[j->dense] = T[j->t];
+  else
+    for (; j < end; ++j) J[j->r + static_cast<std::ptrdiff_t>(j->k) * ld] = T[j->t];
 }
 
 }  // namespace aidrive::expr

@@ -61,7 +61,12 @@ const std::vector<std::string>& function_names();
 struct Instruction {
   enum class Op : unsigned char {
     add, sub, mul, div, neg, square, pow_const, pow, sin, cos, tan, asin, acos, atan,
-    exp, log, sqrt, tanh, abs, atan2, min, max, sincos
+    exp, log, sqrt, tanh, abs, atan2, min, max, sincos,
+    end,  ///< the evaluator's sentinel after the last instruction (never on tape_)
+    // Superinstructions of the value pass (never on tape_): (a op1 b) op2 d for op1, op2
+    // in add, sub, mul, div, the inner result used by nothing else (e.g. (eta - mu) / tau,
+    // a * x + b): fused_first + 4 op1 + op2, each of add, sub, mul, div numbered 0..3.
+    fused_first
   };
   Op op;
   int a = 0, b = 0;
@@ -113,6 +118,35 @@ class Program {
   std::vector<int> dep_begin_, deps_;
   std::vector<int> chain_begin_;
   std::vector<Chain> chain_;
+
+  // What the evaluator runs, built last from the above (build_steps). One Step per
+  // instruction and a final Op::end, so the loop tests no bound. For the Jacobian,
+  // a step also stores its local partials (d out/d a, d out/d b; sincos: d sin, d cos)
+  // in the evaluator's partials array from position `p`, and one flat pass over
+  // terms_ then applies the chain rule: each entry is T[dst] = P[partial] T[src]
+  // + T[acc], acc the zero entry for the first term of a sum and dst for the second.
+  struct Step {
+    Instruction::Op op;
+    int a, b, out;  ///< operand and result slots
+    int out2;       ///< sincos: the slot of its cos; a superinstruction: its d; else 0
+    int p;                ///< its first partial
+    double c;             ///< pow_const's exponent
+  };
+  struct Term {
+    int dst, src, partial, acc;
+  };
+  // J entry (r, k) (at `dense` = r + k outputs() when J's leading dimension is
+  // outputs()) = tangent entry `t`: the Jacobian's structurally nonzero entries.
+  struct JacobianEntry {
+    int r, k, dense, t;
+  };
+  void build_steps();
+  void fuse_value_steps();
+  std::vector<Step> steps_;
+  std::vector<Step> value_steps_;  ///< steps_ with superinstructions, for values()
+  std::vector<Term> terms_;
+  std::vector<JacobianEntry> jacobian_entries_;
+  int partials_ = 0;
 };
 
 /// Evaluates a Program. Sized once: evaluation does not allocate.
@@ -133,6 +167,7 @@ class Evaluator {
   std::shared_ptr<const Program> program_;
   std::vector<double> values_;    ///< every slot
   std::vector<double> tangents_;  ///< [0, then each slot's d slot / d its inputs] (sparse)
+  std::vector<double> partials_;  ///< every step's local partial derivatives
 };
 
 }  // namespace aidrive::expr

@@ -3,6 +3,8 @@
 // and suggestions, and evaluation without allocation.
 #include "expr/expr.hpp"
 
+#include <fmt/format.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -166,6 +168,45 @@ TEST_CASE("sin and cos of one operand are one instruction, with the values and J
   double v[4];
   ev.values(v);
   for (int r = 0; r < 4; ++r) CHECK(v[r] == y[r]);
+}
+
+TEST_CASE("the value pass's fused pairs (a op b) op c give the numbers of the two operations, "
+          "for every pair of + - * /",
+          "[expr]") {
+  // Each expression is two arithmetic instructions, the first used only by the second
+  // (a constant of its own keeps it from being shared with the others), which values()
+  // runs as one superinstruction and jacobian() as two.
+  const char ops[] = {'+', '-', '*', '/'};
+  const auto apply = [](char op, double a, double b) {
+    return op == '+' ? a + b : op == '-' ? a - b : op == '*' ? a * b : a / b;
+  };
+  std::vector<std::string> e;
+  for (char op1 : ops)
+    for (char op2 : ops)
+      e.push_back(fmt::format("(x[0] {} {}) {} u[0]", op1, 2 + e.size(), op2));
+  e.push_back("(x[2] - x[1]) * u[1]");  // shared with the next: used twice, not fused
+  e.push_back("(x[2] - x[1]) / tau");
+  Evaluator ev(compile(e));
+  const double z[6] = {0.7, -0.3, 0.4, 1.25, -1.2, 0.0};
+  std::copy(z, z + 6, ev.input());
+  std::vector<double> v(e.size()), y(e.size());
+  Eigen::MatrixXd J(e.size(), 6);
+  ev.values(v.data());
+  ev.jacobian(y.data(), J.data(), static_cast<int>(e.size()));
+  for (int i = 0; i < 16; ++i) {
+    INFO(e[static_cast<std::size_t>(i)]);
+    const double expect = apply(ops[i % 4], apply(ops[i / 4], z[0], 2.0 + i), z[3]);
+    CHECK(v[static_cast<std::size_t>(i)] == expect);
+    CHECK(y[static_cast<std::size_t>(i)] == expect);
+  }
+  CHECK(v[16] == (z[2] - z[1]) * z[4]);
+  CHECK(v[17] == (z[2] - z[1]) / 0.5);
+  CHECK(y[17] == v[17]);
+  // and the Jacobian of the pair is the chain rule through both
+  CHECK(J(7, 0) == Approx(1.0 / z[3]).epsilon(1e-15));  // (x0 - 9) / u0
+  CHECK(J(7, 1) == 0.0);
+  CHECK(J(7, 3) == Approx(-(z[0] - 9.0) / (z[3] * z[3])).epsilon(1e-15));
+  CHECK(J(17, 2) == Approx(2.0).epsilon(1e-15));
 }
 
 TEST_CASE("parse errors name the position in the expression", "[expr]") {
