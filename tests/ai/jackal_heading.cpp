@@ -11,7 +11,8 @@ using namespace aidrive::test;
 TEST_CASE("the heading example turns the Jackal to the commanded heading and drives along it "
           "at the commanded speed",
           "[ai][nonlinear][examples]") {
-  const RunResult r = run_yaml(source_text("examples/jackal_heading.yaml"), {{"time.duration", "6"}});
+  const RunResult r =
+      run_yaml(source_text("examples/jackal_heading.yaml"), {{"time.duration", "6"}});
   REQUIRE(r.stats.completed);
   // At rest before the command at 1 s; the command is [0.2 m/s, -, 1 rad].
   CHECK(std::abs(value_at(r, "plant.truth[7]", 0.99)) < 1e-3);

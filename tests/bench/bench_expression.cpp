@@ -28,34 +28,45 @@ const std::vector<std::string> model = {
     "mu[0] * sin(mu[2])"};
 constexpr double T = 0.2;
 
-inline void hand_values(const double* mu, const double* eta, double* f) {
-  f[0] = (eta[0] - mu[0]) / T;
+// Out of line, as a block's output() is, and written as one would by hand (one
+// sincos for the rotation): inlined into the timing loop, the compiler would fold the
+// inputs the loop keeps constant and drop the outputs it does not read, leaving one
+// sincos and one product of the five outputs to compare against.
+[[gnu::noinline]] void hand_values(const double* mu, const double* eta, double* f) {
+  const double v = mu[0], c = std::cos(mu[2]), s = std::sin(mu[2]);
+  f[0] = (eta[0] - v) / T;
   f[1] = (eta[1] - mu[1]) / T;
   f[2] = mu[1];
-  f[3] = mu[0] * std::cos(mu[2]);
-  f[4] = mu[0] * std::sin(mu[2]);
+  f[3] = v * c;
+  f[4] = v * s;
 }
 
-// J = df/d[mu; eta], 5 x 7, column-major.
-inline void hand_jacobian(const double* mu, const double* eta, double* f, double* J) {
-  hand_values(mu, eta, f);
+// J = df/d[mu; eta], 5 x 7, column-major, with the values, from the same sincos.
+[[gnu::noinline]] void hand_jacobian(const double* mu, const double* eta, double* f, double* J) {
+  const double v = mu[0], c = std::cos(mu[2]), s = std::sin(mu[2]);
+  f[0] = (eta[0] - v) / T;
+  f[1] = (eta[1] - mu[1]) / T;
+  f[2] = mu[1];
+  f[3] = v * c;
+  f[4] = v * s;
   for (int i = 0; i < 35; ++i) J[i] = 0.0;
-  const double c = std::cos(mu[2]), s = std::sin(mu[2]);
   J[0 + 5 * 0] = -1 / T;
   J[1 + 5 * 1] = -1 / T;
   J[2 + 5 * 1] = 1;
   J[3 + 5 * 0] = c;
-  J[3 + 5 * 2] = -mu[0] * s;
+  J[3 + 5 * 2] = -v * s;
   J[4 + 5 * 0] = s;
-  J[4 + 5 * 2] = mu[0] * c;
+  J[4 + 5 * 2] = v * c;
   J[0 + 5 * 5] = 1 / T;
   J[1 + 5 * 6] = 1 / T;
 }
 
 volatile double sink = 0.0;
 
+// Out of line so that a profiler (valgrind --tool=callgrind) counts each measurement
+// on its own: its inclusive cost over `calls` is the instructions per call.
 template <class F>
-double ns_per_call(int repeats, long calls, F&& f) {
+[[gnu::noinline]] double ns_per_call(int repeats, long calls, F&& f) {
   std::vector<double> samples;
   for (int r = 0; r < repeats; ++r) {
     const double t0 = bench::cpu_seconds();
@@ -108,22 +119,26 @@ double layer_step_ns(int repeats, long calls, bool as_expressions) {
   });
 }
 
-}  // namespace
+// ns per call of the hand-written model and of the tape, values and values with the
+// Jacobian. `chained`: each call's heading depends on the previous call's output, as
+// a solver's next evaluation depends on this one; else the calls are independent and
+// the processor overlaps them (throughput rather than latency).
+struct Times {
+  double hand_v, tape_v, hand_j, tape_j;
+};
 
-int main(int argc, char** argv) {
-  const int repeats = argc > 1 ? std::atoi(argv[1]) : 15;
-  const long calls = argc > 2 ? std::atol(argv[2]) : 400000;
-  expr::Symbols s{{{"mu", 5}, {"eta", 2}}, {{"T", T}}};
-  expr::Evaluator e(std::make_shared<const expr::Program>(expr::Program::compile(model, s)));
-  double mu[5] = {0.3, 0.2, 0.4, 1.0, -1.0}, eta[2] = {0.5, 0.1}, f[5], J[35];
-  const auto vary = [&](long i) { mu[2] = 0.4 + 1e-9 * static_cast<double>(i & 1023); };
-
-  const double hand_v = ns_per_call(repeats, calls, [&](long i) {
+Times model_times(int repeats, long calls, expr::Evaluator& e, bool chained) {
+  double mu[5] = {0.3, 0.2, 0.4, 1.0, -1.0}, eta[2] = {0.5, 0.1}, f[5] = {}, J[35];
+  const auto vary = [&](long i) {
+    mu[2] = 0.4 + 1e-9 * static_cast<double>(i & 1023) + (chained ? 1e-12 * f[4] : 0.0);
+  };
+  Times t{};
+  t.hand_v = ns_per_call(repeats, calls, [&](long i) {
     vary(i);
     hand_values(mu, eta, f);
     sink = sink + f[4];
   });
-  const double tape_v = ns_per_call(repeats, calls, [&](long i) {
+  t.tape_v = ns_per_call(repeats, calls, [&](long i) {
     vary(i);
     double* z = e.input();
     std::copy(mu, mu + 5, z);
@@ -131,12 +146,12 @@ int main(int argc, char** argv) {
     e.values(f);
     sink = sink + f[4];
   });
-  const double hand_j = ns_per_call(repeats, calls, [&](long i) {
+  t.hand_j = ns_per_call(repeats, calls, [&](long i) {
     vary(i);
     hand_jacobian(mu, eta, f, J);
     sink = sink + J[22];
   });
-  const double tape_j = ns_per_call(repeats, calls, [&](long i) {
+  t.tape_j = ns_per_call(repeats, calls, [&](long i) {
     vary(i);
     double* z = e.input();
     std::copy(mu, mu + 5, z);
@@ -144,6 +159,18 @@ int main(int argc, char** argv) {
     e.jacobian(f, J, 5);
     sink = sink + J[22];
   });
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repeats = argc > 1 ? std::atoi(argv[1]) : 15;
+  const long calls = argc > 2 ? std::atol(argv[2]) : 400000;
+  expr::Symbols s{{{"mu", 5}, {"eta", 2}}, {{"T", T}}};
+  expr::Evaluator e(std::make_shared<const expr::Program>(expr::Program::compile(model, s)));
+  const Times independent = model_times(repeats, calls, e, false);
+  const Times chained = model_times(repeats, calls, e, true);
   const double linear = layer_step_ns(repeats, calls / 4, false);
   const double as_expr = layer_step_ns(repeats, calls / 4, true);
 
@@ -151,13 +178,21 @@ int main(int argc, char** argv) {
   fmt::print(
       "A unicycle model in a belief, f(mu, eta) = [(eta_0 - v)/T, (eta_1 - omega)/T, omega, "
       "v cos(heading), v sin(heading)] (5 outputs of 7 inputs, {} instructions on the tape), "
-      "evaluated from its tape (expr/expr.hpp) and hand-written in C++; median CPU time of "
-      "{} repeats of {} calls.\n\n",
+      "evaluated from its tape (expr/expr.hpp) and hand-written in C++ (out of line, one "
+      "sincos); median CPU time of {} repeats of {} calls. Independent calls: the processor "
+      "overlaps one call with the next; chained: each call's input depends on the previous "
+      "call's output, as in a simulation.\n\n",
       e.program().tape_size(), repeats, calls);
-  fmt::print("| what | hand-written C++ | expression tape | ratio |\n|---|---:|---:|---:|\n");
-  fmt::print("| values f | {:.1f} ns | {:.1f} ns | {:.2f} |\n", hand_v, tape_v, tape_v / hand_v);
-  fmt::print("| values and Jacobian df/d[mu; eta] | {:.1f} ns | {:.1f} ns | {:.2f} |\n\n", hand_j,
-             tape_j, tape_j / hand_j);
+  fmt::print("| what | calls | hand-written C++ | expression tape | ratio |\n"
+             "|---|---|---:|---:|---:|\n");
+  for (const auto& [name, t] :
+       {std::pair{"independent", independent}, std::pair{"chained", chained}}) {
+    fmt::print("| values f | {} | {:.1f} ns | {:.1f} ns | {:.2f} |\n", name, t.hand_v, t.tape_v,
+               t.tape_v / t.hand_v);
+    fmt::print("| values and Jacobian df/d[mu; eta] | {} | {:.1f} ns | {:.1f} ns | {:.2f} |\n",
+               name, t.hand_j, t.tape_j, t.tape_j / t.hand_j);
+  }
+  fmt::print("\n");
   fmt::print(
       "One step (output + derivatives) of the thesis' top layer (n_x = 3, order 3, n_y = 1, "
       "n_v = 2) through the block API:\n\n");
