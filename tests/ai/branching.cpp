@@ -273,9 +273,10 @@ std::string wheel_row(int wheel) {
 
 // A causal_state block named `name` over the top's mu_x with the given rows of G_v.
 std::string causal_block(const std::string& name, const std::string& rows) {
-  return fmt::format("  {}: {{type: causal_state, n_x: 3, order: 3, G_v: [{}],\n"
-                     "       sigma_v: [1, 100, 1.0e4, 1.0e6], kappa_v: 10.0, c: 0.05, rate: 500}}\n",
-                     name, rows);
+  return fmt::format(
+      "  {}: {{type: causal_state, n_x: 3, order: 3, G_v: [{}],\n"
+      "       sigma_v: [1, 100, 1.0e4, 1.0e6], kappa_v: 10.0, c: 0.05, rate: 500}}\n",
+      name, rows);
 }
 
 // Two one-wheel causal_state blocks, the bottom's prior their mux and its message up
