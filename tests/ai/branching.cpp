@@ -4,9 +4,7 @@
 #include <fmt/format.h>
 
 #include <catch2/catch.hpp>
-#include <fstream>
-#include <functional>
-#include <iterator>
+#include <limits>
 #include <random>
 
 #include "blocks/ai/causal_state.hpp"
@@ -19,11 +17,6 @@ using namespace aidrive;
 using namespace aidrive::test;
 
 namespace {
-
-std::string read(const std::string& relative) {
-  std::ifstream in(source_path(relative));
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const std::size_t at = text.find(from);
@@ -52,35 +45,6 @@ double largest(const std::vector<double>& a) {
   return m;
 }
 
-double mean_over(const RunResult& r, const std::string& column, double t0, double t1) {
-  const auto& t = r.log.t();
-  const auto& c = r.log.column(column);
-  double s = 0.0;
-  int n = 0;
-  for (std::size_t k = 0; k < t.size(); ++k)
-    if (t[k] >= t0 && t[k] < t1) s += c[k], ++n;
-  REQUIRE(n > 0);
-  return s / n;
-}
-
-// Central finite difference of f at x, element by element.
-Eigen::VectorXd central_difference(const std::function<double(const Eigen::VectorXd&)>& f,
-                                   const Eigen::VectorXd& x) {
-  const double h = 1e-5;
-  Eigen::VectorXd g(x.size()), xp = x, xm = x;
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    xp[i] = x[i] + h;
-    xm[i] = x[i] - h;
-    g[i] = (f(xp) - f(xm)) / (2 * h);
-    xp[i] = xm[i] = x[i];
-  }
-  return g;
-}
-
-double relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return (a - b).norm() / std::max(1.0, b.norm());
-}
-
 }  // namespace
 
 TEST_CASE("a causal_state block with one child reproduces the joined two-layer controller to "
@@ -88,7 +52,7 @@ TEST_CASE("a causal_state block with one child reproduces the joined two-layer c
           "[ai][branching]") {
   // examples/two_layer.yaml with the top's causal states taken out into a block: the
   // same parameters, the top's eps_v gradient coming back on `causes`.
-  const std::string joined = read("examples/two_layer.yaml");
+  const std::string joined = source_text("examples/two_layer.yaml");
   std::string split = replaced(joined, "\nblocks:\n", R"(
 blocks:
   cs: {type: causal_state, n_x: 3, order: 3, G_v_kinematics: body_to_wheels, r: $r, b: $b,
@@ -188,11 +152,12 @@ TEST_CASE("a causal_state block's flow and message up are the gradients of F_v p
     Eigen::VectorXd D_mu = Eigen::VectorXd::Zero(n_v * L);  // D mu_v~ (eq. 2.6)
     D_mu.head(n_v * order) = mu_v.tail(n_v * order);
     const Eigen::VectorXd grad = (D_mu - dx) / kappa_v;
-    CHECK(relative_error(grad, central_difference(F, mu_v)) < 1e-6);
+    CHECK(relative_error(grad, central_difference(F, mu_v), 1.0) < 1e-6);
     const Eigen::VectorXd grad_x = cs.out("grad_mu_x");
-    CHECK(relative_error(grad_x, central_difference(
-                                     [&](const Eigen::VectorXd& mx) { return F_v(mu_v, mx); },
-                                     mu_x)) < 1e-6);
+    CHECK(relative_error(grad_x,
+                         central_difference(
+                             [&](const Eigen::VectorXd& mx) { return F_v(mu_v, mx); }, mu_x),
+                         1.0) < 1e-6);
     CHECK(cs.out("free_energy")[0] == Approx(F_v(mu_v, mu_x)).epsilon(1e-12));
     CHECK(cs.out("down0")[0] == mu_v[0]);
     CHECK(cs.out("down1")[0] == mu_v[1]);
@@ -215,7 +180,7 @@ TEST_CASE("a causal_state block with a nonlinear g_v sends up the exact gradient
     const Eigen::Vector2d eps(0.3 - mx[0] * std::cos(mx[1]), -0.2 - mx[0] * std::sin(mx[1]));
     return 0.5 * (2.0 * eps[0] * eps[0] + 0.5 * eps[1] * eps[1]);
   };
-  CHECK(relative_error(cs.out("grad_mu_x"), central_difference(F_v, mu_x)) < 1e-7);
+  CHECK(relative_error(cs.out("grad_mu_x"), central_difference(F_v, mu_x), 1.0) < 1e-7);
   CHECK(cs.out("free_energy")[0] == Approx(F_v(mu_x)).epsilon(1e-12));
 }
 
@@ -244,8 +209,8 @@ TEST_CASE("the branching Jackal example, its two branches tuned alike, is the hi
   // diagonal precisions), so two one-wheel layers fed by a causal_state block compute
   // the same numbers; a wrong share, a swapped message or a missing c would not.
   const std::vector<Override> pivot = {{"cmd.after", "[0, 0, 0.4]"}, {"time.duration", "4"}};
-  const RunResult h = run_yaml(read("diagrams/hierarchical.yaml"), pivot);
-  std::string branching = read("examples/branching_jackal.yaml");
+  const RunResult h = run_yaml(source_text("diagrams/hierarchical.yaml"), pivot);
+  std::string branching = source_text("examples/branching_jackal.yaml");
   const RunResult b = run_yaml(branching, pivot);
   REQUIRE(h.log.rows() == b.log.rows());
   for (int i = 0; i < 10; ++i) {
@@ -271,7 +236,7 @@ TEST_CASE("the branching Jackal example, its two branches tuned alike, is the hi
 
 TEST_CASE("the branching Jackal example drives the thesis' circle with its two wheel layers",
           "[ai][branching][examples]") {
-  const RunResult r = run_yaml(read("examples/branching_jackal.yaml"), {{"time.duration", "4"}});
+  const RunResult r = run_yaml(source_text("examples/branching_jackal.yaml"), {{"time.duration", "4"}});
   REQUIRE(r.stats.completed);
   // v = 0.2 m/s, omega = 0.4 rad/s; omega a little short as the thesis' hierarchical
   // controller is (its top's belief weighs the wheels against the prior, ch. 7).
@@ -281,4 +246,113 @@ TEST_CASE("the branching Jackal example drives the thesis' circle with its two w
   CHECK(mean_over(r, "left.mu_x[0]", 3, 4) == Approx(mean_over(r, "wheels.mu_v[0]", 3, 4)).margin(0.05));
   CHECK(mean_over(r, "right.mu_x[0]", 3, 4) == Approx(mean_over(r, "wheels.mu_v[1]", 3, 4)).margin(0.05));
   CHECK(mean_over(r, "plant.truth[4]", 3, 4) > mean_over(r, "plant.truth[3]", 3, 4) + 1.0);
+}
+
+namespace {
+
+// examples/two_layer.yaml with the top's causal states in causal_state blocks whose
+// G_v is written out (rows of body_to_wheels, eq. 4.6): `causal` is the blocks, the
+// wires from them to the bottom layer and back, and the signal that replaces top.down.
+RunResult two_layer_with(const std::string& causal, const std::string& wires,
+                         const std::string& down) {
+  std::string yaml = replaced(source_text("examples/two_layer.yaml"), "\nblocks:\n",
+                              "\nblocks:\n" + causal);
+  yaml = replaced(yaml, "  - top.down -> bottom.prior\n  - bottom.up -> top.below\n", wires);
+  yaml = replaced_all(yaml, "top.down", down);
+  std::vector<Override> taken_out = {{"time.duration", "3"}, {"top.external_causes", "true"}};
+  for (const char* name : {"G_v_kinematics", "r", "b", "sigma_v", "kappa_v", "c"})
+    taken_out.push_back({fmt::format("top.{}", name), "~"});
+  return run_yaml(yaml, taken_out);
+}
+
+// Row `wheel` (0 left, 1 right) of body_to_wheels for examples/two_layer.yaml's r, b.
+std::string wheel_row(int wheel) {
+  const double r = 0.098, b = 0.5621;
+  return fmt::format("[{:.17g}, 0, {:.17g}]", 1 / r, (wheel == 0 ? -1 : 1) * b / (2 * r));
+}
+
+// A causal_state block named `name` over the top's mu_x with the given rows of G_v.
+std::string causal_block(const std::string& name, const std::string& rows) {
+  return fmt::format(
+      "  {}: {{type: causal_state, n_x: 3, order: 3, G_v: [{}],\n"
+      "       sigma_v: [1, 100, 1.0e4, 1.0e6], kappa_v: 10.0, c: 0.05, rate: 500}}\n",
+      name, rows);
+}
+
+// Two one-wheel causal_state blocks, the bottom's prior their mux and its message up
+// split back by selectors; `mux_order` and `select` say which block goes where.
+RunResult muxed_two_layer(const std::string& mux_order, const std::string& select_left,
+                          const std::string& select_right) {
+  const std::string blocks =
+      causal_block("cs_left", wheel_row(0)) + causal_block("cs_right", wheel_row(1)) +
+      "  priors: {type: mux, sizes: [1, 1]}\n"
+      "  up_left: {type: selector, indices: [" + select_left + "]}\n"
+      "  up_right: {type: selector, indices: [" + select_right + "]}\n"
+      "  causes: {type: sum, signs: \"++\"}\n";
+  const std::string wires = mux_order +
+                            "  - priors.out -> bottom.prior\n"
+                            "  - bottom.up -> up_left.in\n  - bottom.up -> up_right.in\n"
+                            "  - up_left.out -> cs_left.below0\n"
+                            "  - up_right.out -> cs_right.below0\n"
+                            "  - top.mu_x -> cs_left.mu_x\n  - top.mu_x -> cs_right.mu_x\n"
+                            "  - cs_left.grad_mu_x -> causes.in1\n"
+                            "  - cs_right.grad_mu_x -> causes.in2\n"
+                            "  - causes.out -> top.causes\n";
+  return two_layer_with(blocks, wires, "priors.out");
+}
+
+const char* const mux_in_order =
+    "  - cs_left.down0 -> priors.in1\n  - cs_right.down0 -> priors.in2\n";
+const char* const mux_swapped =
+    "  - cs_right.down0 -> priors.in1\n  - cs_left.down0 -> priors.in2\n";
+
+// The columns the two diagrams share, each one's largest difference.
+double largest_column_difference(const RunResult& a, const RunResult& b) {
+  REQUIRE(a.log.rows() == b.log.rows());
+  double worst = 0.0;
+  for (const std::string col :
+       {"body.out[0]", "body.out[2]", "motors.out[0]", "motors.out[1]", "top.mu_x[0]",
+        "top.mu_x[2]", "top.mu_x[5]", "bottom.mu_x[0]", "bottom.mu_x[1]", "bottom.action[0]",
+        "bottom.action[1]", "bottom.free_energy[0]"}) {
+    INFO(col);
+    CHECK(largest(a.log.column(col)) > 1e-3);  // the run moved
+    worst = std::max(worst, largest_difference(a.log.column(col), b.log.column(col)));
+  }
+  return worst;
+}
+
+// How far a wrongly wired mux diagram is from `reference`: its largest column
+// difference, or infinity when it diverges (the engine stops it).
+double wrong_wiring_difference(const RunResult& reference, const std::string& mux_order,
+                               const std::string& select_left, const std::string& select_right) {
+  try {
+    return largest_column_difference(reference,
+                                     muxed_two_layer(mux_order, select_left, select_right));
+  } catch (const DivergenceError&) {
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a layer whose prior is a mux of two causal_state blocks, its message up split "
+          "back by selectors, is the layer fed by one block of both rows to 1e-9",
+          "[ai][branching]") {
+  // Diagonal Pi_v: each component of mu_v~ flows on its own row of G_v (eq. 5.2, 5.4),
+  // and dF_v/dmu_x~ (eq. 5.5) is the sum of the rows' parts, so the wheels' causal
+  // states in two blocks are the same equations as in one.
+  const RunResult one = two_layer_with(
+      causal_block("cs", wheel_row(0) + ", " + wheel_row(1)),
+      "  - cs.down0 -> bottom.prior\n  - bottom.up -> cs.below0\n"
+      "  - top.mu_x -> cs.mu_x\n  - cs.grad_mu_x -> top.causes\n",
+      "cs.down0");
+  const RunResult muxed = muxed_two_layer(mux_in_order, "0", "1");
+  CHECK(largest_column_difference(one, muxed) < 1e-9);
+  for (int i = 0; i < 2; ++i)
+    CHECK(largest_difference(one.log.column(fmt::format("cs.down0[{}]", i)),
+                             muxed.log.column(fmt::format("priors.out[{}]", i))) < 1e-9);
+  // Wired wrong, it is another controller (here one that diverges): the wheels'
+  // priors swapped in the mux, or each block given the other wheel's message.
+  CHECK(wrong_wiring_difference(one, mux_swapped, "0", "1") > 1e-2);
+  CHECK(wrong_wiring_difference(one, mux_in_order, "1", "0") > 1e-2);
 }
