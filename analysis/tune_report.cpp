@@ -156,11 +156,12 @@ std::vector<RunOutcome> validate(const TuneSpec& spec, const TuneResult& r,
       study.runs.push_back(std::move(run));
     }
   (void)r;
-  StudyOptions so;
-  so.jobs = opt.jobs;
+  StudyOptions so = study_options(opt);  // on the tune's executor: --on slurm, one array
+  so.stop = nullptr;
   so.figures = figures;
   so.progress = [&](const std::string& line) {
-    if (opt.message && line.rfind("warning", 0) == 0) opt.message(line);
+    if (opt.message && (line.rfind("warning", 0) == 0 || line.rfind("slurm:", 0) == 0))
+      opt.message(line);
   };
   return run_study(study, registry, so);
 }
@@ -209,11 +210,12 @@ std::vector<RunOutcome> validate_experiments(const TuneSpec& spec, const Registr
     throw InputError(fmt::format("experiments: study '{}' has no run on diagram '{}'",
                                  spec.experiments, spec.scenarios.front().diagram),
                      spec.path);
-  StudyOptions so;
-  so.jobs = opt.jobs;
+  StudyOptions so = study_options(opt);  // on the tune's executor, as the validation
+  so.stop = nullptr;
   so.figures = false;
   so.progress = [&](const std::string& line) {
-    if (opt.message && line.rfind("warning", 0) == 0) opt.message(line);
+    if (opt.message && (line.rfind("warning", 0) == 0 || line.rfind("slurm:", 0) == 0))
+      opt.message(line);
   };
   return run_study(study, registry, so);
 }
