@@ -45,6 +45,21 @@ double largest(const std::vector<double>& a) {
   return m;
 }
 
+// The columns the two diagrams share, each one's largest difference.
+double largest_column_difference(const RunResult& a, const RunResult& b) {
+  REQUIRE(a.log.rows() == b.log.rows());
+  double worst = 0.0;
+  for (const std::string col :
+       {"body.out[0]", "body.out[2]", "motors.out[0]", "motors.out[1]", "top.mu_x[0]",
+        "top.mu_x[2]", "top.mu_x[5]", "bottom.mu_x[0]", "bottom.mu_x[1]", "bottom.action[0]",
+        "bottom.action[1]", "bottom.free_energy[0]"}) {
+    INFO(col);
+    CHECK(largest(a.log.column(col)) > 1e-3);  // the run moved
+    worst = std::max(worst, largest_difference(a.log.column(col), b.log.column(col)));
+  }
+  return worst;
+}
+
 }  // namespace
 
 TEST_CASE("a causal_state block with one child reproduces the joined two-layer controller to "
@@ -68,15 +83,7 @@ blocks:
   taken_out.push_back({"top.external_causes", "true"});
   const RunResult a = run_yaml(joined, shorter);
   const RunResult b = run_yaml(split, taken_out);
-  REQUIRE(a.log.rows() == b.log.rows());
-  for (const std::string col :
-       {"body.out[0]", "body.out[2]", "motors.out[0]", "motors.out[1]", "top.mu_x[0]",
-        "top.mu_x[2]", "top.mu_x[5]", "bottom.mu_x[0]", "bottom.mu_x[1]", "bottom.action[0]",
-        "bottom.action[1]", "bottom.free_energy[0]"}) {
-    INFO(col);
-    CHECK(largest(a.log.column(col)) > 1e-3);  // the run moved
-    CHECK(largest_difference(a.log.column(col), b.log.column(col)) < 1e-9);
-  }
+  CHECK(largest_column_difference(a, b) < 1e-9);
   for (int i = 0; i < 2; ++i)
     CHECK(largest_difference(a.log.column(fmt::format("top.down[{}]", i)),
                              b.log.column(fmt::format("cs.down0[{}]", i))) < 1e-9);
@@ -305,21 +312,6 @@ const char* const mux_in_order =
     "  - cs_left.down0 -> priors.in1\n  - cs_right.down0 -> priors.in2\n";
 const char* const mux_swapped =
     "  - cs_right.down0 -> priors.in1\n  - cs_left.down0 -> priors.in2\n";
-
-// The columns the two diagrams share, each one's largest difference.
-double largest_column_difference(const RunResult& a, const RunResult& b) {
-  REQUIRE(a.log.rows() == b.log.rows());
-  double worst = 0.0;
-  for (const std::string col :
-       {"body.out[0]", "body.out[2]", "motors.out[0]", "motors.out[1]", "top.mu_x[0]",
-        "top.mu_x[2]", "top.mu_x[5]", "bottom.mu_x[0]", "bottom.mu_x[1]", "bottom.action[0]",
-        "bottom.action[1]", "bottom.free_energy[0]"}) {
-    INFO(col);
-    CHECK(largest(a.log.column(col)) > 1e-3);  // the run moved
-    worst = std::max(worst, largest_difference(a.log.column(col), b.log.column(col)));
-  }
-  return worst;
-}
 
 // How far a wrongly wired mux diagram is from `reference`: its largest column
 // difference, or infinity when it diverges (the engine stops it).

@@ -78,22 +78,6 @@ std::pair<double, double> grid_minimum(F f, int points, double lo, double hi) {
   return best;
 }
 
-// The journal's rows without their wall time, sorted (rows of one batch are written in
-// the order their evaluations end).
-std::vector<std::string> journal_rows(const TuneSpec& spec) {
-  std::ifstream in(journal_path(spec));
-  std::vector<std::string> rows;
-  std::string line;
-  std::getline(in, line);  // the header: stage, index, phase, status, objective, penalised, wall
-  while (std::getline(in, line)) {
-    std::size_t at = 0;
-    for (int comma = 0; comma < 6; ++comma) at = line.find(',', at) + 1;
-    rows.push_back(line.substr(0, at) + line.substr(line.find(',', at)));
-  }
-  std::sort(rows.begin(), rows.end());
-  return rows;
-}
-
 }  // namespace
 
 TEST_CASE("tune simulates the global phase's population as one batch, and -j changes nothing",
@@ -103,7 +87,7 @@ TEST_CASE("tune simulates the global phase's population as one batch, and -j cha
   TuneOptions one;
   one.jobs = 1;
   const TuneResult r1 = run_tune(spec, test::all_blocks(), one);
-  const auto rows1 = journal_rows(spec);
+  const auto rows1 = aidrive::test::journal_rows_without_wall_time(journal_path(spec));
   TuneOptions two;
   two.jobs = 2;
   const TuneResult r2 = run_tune(spec, test::all_blocks(), two);
@@ -117,7 +101,7 @@ TEST_CASE("tune simulates the global phase's population as one batch, and -j cha
   CHECK(r2.best == r1.best);
   CHECK(r2.stages[0].best_so_far == s.best_so_far);
   CHECK(r2.stages[0].batches == s.batches);
-  CHECK(journal_rows(spec) == rows1);
+  CHECK(aidrive::test::journal_rows_without_wall_time(journal_path(spec)) == rows1);
 }
 
 TEST_CASE("tune lands within 2 % of the toy's grid optimum within its budget",

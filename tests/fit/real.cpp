@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "analysis/fit.hpp"
+#include "tests/fit/fit_helpers.hpp"
 #include "tests/support/cli_helpers.hpp"
 #include "tests/support/sim_helpers.hpp"
 
@@ -15,13 +16,6 @@ using namespace aidrive;
 using namespace aidrive::test;
 
 namespace {
-
-const FitEstimate& estimate(const FitResult& r, const std::string& name) {
-  for (const auto& e : r.estimates)
-    if (e.name == name) return e;
-  FAIL("no estimate " << name);
-  throw;
-}
 
 const FitScore& score(const FitResult& r, const std::string& recording) {
   for (const auto& s : r.scores)
@@ -34,17 +28,15 @@ const FitScore& score(const FitResult& r, const std::string& recording) {
 
 TEST_CASE("aidrive fit of a real Husky on flooring: the floor's lateral friction is "
           "identified and predicts the held-out run's yaw rate",
-          "[fit]") {
+          "[fit][no-asan]") {
   FitSpec spec = load_fit(source_path("tests/data/husky_flooring/fit.yaml"));
   // The file also fits run 08's IMU lag (docs/fitting.md gives that result); kept at 0
-  // here, the fit needs a few simulations instead of dozens.
+  // here, the fit needs a few simulations instead of dozens. Not in the sanitized build
+  // (about 77 s there): the synthetic fits run the same code under ASan.
   REQUIRE(spec.recordings[0].fit_delay);
   spec.recordings[0].fit_delay = false;
   spec.out = (std::filesystem::path(fresh_dir("aidrive_fit_husky")) / "out").string();
-  FitOptions opt;
-  opt.jobs = 2;
-  opt.figures = false;
-  const FitResult r = run_fit(spec, all_blocks(), opt);
+  const FitResult r = fit_without_figures(spec);
   const auto& mu = estimate(r, "params.mu_lateral");
   const auto& fitted = score(r, "run-08");
   const auto& held = score(r, "run-01");

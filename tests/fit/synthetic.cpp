@@ -11,6 +11,7 @@
 
 #include "analysis/fit.hpp"
 #include "engine/simulator.hpp"
+#include "tests/fit/fit_helpers.hpp"
 #include "tests/support/cli_helpers.hpp"
 #include "tests/support/sim_helpers.hpp"
 
@@ -73,13 +74,6 @@ void record_lagged(const std::string& yaml, const std::vector<Override>& overrid
   for (const auto& r : rows) f << r.second;
 }
 
-const FitEstimate& estimate(const FitResult& r, const std::string& name) {
-  for (const auto& e : r.estimates)
-    if (e.name == name) return e;
-  FAIL("no estimate " << name);
-  throw;
-}
-
 }  // namespace
 
 TEST_CASE("aidrive fit recovers the drivetrain friction of a noisy box recording within 3 "
@@ -118,10 +112,7 @@ parameters:
 )";
   FitSpec spec = load_fit((dir / "fit.yaml").string());
   spec.out = (dir / "out").string();
-  FitOptions opt;
-  opt.jobs = 2;
-  opt.figures = false;
-  const FitResult r = run_fit(spec, all_blocks(), opt);
+  const FitResult r = fit_without_figures(spec);
   const auto& b = estimate(r, "plant.drivetrain_viscous");
   const auto& c = estimate(r, "plant.drivetrain_coulomb");
   INFO("viscous " << b.value << " +- " << b.sigma << ", coulomb " << c.value << " +- " << c.sigma);
@@ -182,10 +173,7 @@ parameters:
 )";
   FitSpec spec = load_fit((dir / "fit.yaml").string());
   spec.out = (dir / "out").string();
-  FitOptions opt;
-  opt.jobs = 2;
-  opt.figures = false;
-  const FitResult r = run_fit(spec, all_blocks(), opt);
+  const FitResult r = fit_without_figures(spec);
   const auto& d = estimate(r, "steps.delay");
   const auto& c = estimate(r, "plant.drivetrain_coulomb");
   INFO("delay " << d.value << " +- " << d.sigma << ", coulomb " << c.value << " +- " << c.sigma);

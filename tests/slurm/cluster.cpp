@@ -183,22 +183,6 @@ TuneDir write_tune(const std::string& name, int evaluations) {
   return t;
 }
 
-// The journal's rows without the wall time, sorted (a batch's rows come as its
-// evaluations end).
-std::vector<std::string> journal_rows(const std::string& path) {
-  std::istringstream in(file_bytes(path));
-  std::vector<std::string> rows;
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::size_t at = 0;
-    for (int comma = 0; comma < 6; ++comma) at = line.find(',', at) + 1;
-    rows.push_back(line.substr(0, at) + line.substr(line.find(',', at)));
-  }
-  std::sort(rows.begin(), rows.end());
-  return rows;
-}
-
 // The "  path = value (start ...)" lines: the tuned values as printed.
 std::string tuned_values(const std::string& out) {
   std::string lines;
@@ -223,7 +207,7 @@ TEST_CASE("a tune through SLURM, a job array per batch, ends with the local tune
   const auto local = aidrive_cli("tune " + t.file + " --no-figures -j 2 2>&1");
   INFO(local.out);
   REQUIRE((local.code == 0 || local.code == 3));
-  const auto rows = journal_rows(t.journal);
+  const auto rows = aidrive::test::journal_rows_without_wall_time(t.journal);
   REQUIRE(rows.size() >= 5);
   fs::remove_all(t.dir / "out");
   const auto slurm = aidrive_cli("tune " + t.file + " --no-figures --on slurm 2>&1");
@@ -231,7 +215,7 @@ TEST_CASE("a tune through SLURM, a job array per batch, ends with the local tune
   CHECK(slurm.code == local.code);
   CHECK(tuned_values(slurm.out) == tuned_values(local.out));
   CHECK(!tuned_values(slurm.out).empty());
-  CHECK(journal_rows(t.journal) == rows);
+  CHECK(aidrive::test::journal_rows_without_wall_time(t.journal) == rows);
   // Fewer arrays than evaluations (the global phase's points went as one), plus the
   // validation's.
   const int arrays = count_of(slurm.out, " tasks of up to 1 runs");
@@ -264,7 +248,7 @@ TEST_CASE("Ctrl-C of a tune on SLURM cancels the array, keeps a consistent journ
   const auto reference = aidrive_cli("tune " + t.file + " --no-figures -j 2" + sets + " 2>&1");
   INFO(reference.out);
   REQUIRE((reference.code == 0 || reference.code == 3));
-  const auto rows = journal_rows(t.journal);
+  const auto rows = aidrive::test::journal_rows_without_wall_time(t.journal);
   fs::remove_all(t.dir / "out");
   const std::string slurm = " --no-figures --on slurm --max-parallel 1" + sets +
                             " --set time.clock=wall";
@@ -275,7 +259,7 @@ TEST_CASE("Ctrl-C of a tune on SLURM cancels the array, keeps a consistent journ
   CHECK(stopped.out.find("slurm: interrupted: scancel") != std::string::npos);
   CHECK(stopped.out.find("--resume` continues") != std::string::npos);
   // Every journaled row is whole and one of the uninterrupted tune's.
-  const auto kept = journal_rows(t.journal);
+  const auto kept = aidrive::test::journal_rows_without_wall_time(t.journal);
   CHECK(kept.size() >= 1);
   CHECK(kept.size() < rows.size());
   for (const auto& row : kept) CHECK(std::binary_search(rows.begin(), rows.end(), row));
@@ -288,6 +272,6 @@ TEST_CASE("Ctrl-C of a tune on SLURM cancels the array, keeps a consistent journ
         std::string::npos);
   CHECK(resumed.out.find(fmt::format("{} evaluations simulated", rows.size() - kept.size())) !=
         std::string::npos);
-  CHECK(journal_rows(t.journal) == rows);
+  CHECK(aidrive::test::journal_rows_without_wall_time(t.journal) == rows);
   CHECK(tuned_values(resumed.out) == tuned_values(reference.out));
 }

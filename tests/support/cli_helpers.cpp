@@ -2,12 +2,14 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include "tests/support/sim_helpers.hpp"
 
@@ -45,6 +47,20 @@ int interrupted_example_run(const std::string& out_dir) {
 std::string file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::string> journal_rows_without_wall_time(const std::string& path) {
+  std::istringstream in(file_bytes(path));
+  std::vector<std::string> rows;
+  std::string line;
+  std::getline(in, line);  // the header: stage, index, phase, status, objective, penalised, wall
+  while (std::getline(in, line)) {
+    std::size_t at = 0;
+    for (int comma = 0; comma < 6; ++comma) at = line.find(',', at) + 1;
+    rows.push_back(line.substr(0, at) + line.substr(line.find(',', at)));
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
 }
 
 }  // namespace aidrive::test

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace aidrive::test {
 
@@ -20,5 +21,8 @@ std::string fresh_dir(const std::string& name);
 int interrupted_example_run(const std::string& out_dir);
 /// A whole file's bytes ("" if it cannot be read).
 std::string file_bytes(const std::string& path);
+/// A tune journal's rows (analysis/tune_journal.cpp) without their wall-time column,
+/// sorted: the rows of one batch are written in the order their evaluations end.
+std::vector<std::string> journal_rows_without_wall_time(const std::string& path);
 
 }  // namespace aidrive::test
