@@ -38,7 +38,8 @@ fi
 # Stages 2 and 3 share one clang tree, build-san/: every translation unit is compiled once
 # with AddressSanitizer, UndefinedBehaviorSanitizer and libFuzzer's coverage
 # instrumentation (fuzzer-no-link), the tests link it without libFuzzer and the fuzz
-# target with it. clang compiles this tree in about 70 % of gcc's time, and the fuzz
+# target with it. clang compiles a sanitized translation unit in about 80 % of gcc's time
+# (tests/engine/solvers.cpp: 18 s against 23 s of CPU), and the fuzz
 # stage no longer compiles the libraries a third time (docs/hardening.md).
 # -O1 -g1 without NDEBUG: assertions (Eigen's index and size checks among them) stay on.
 # No precompiled headers: they change what the compilers warn about, and only build/
