@@ -64,8 +64,8 @@ budget: {{evaluations: 60}}
 
 }  // namespace
 
-TEST_CASE("a growth-rate margin without the neutral modes binds in a tune; on the full growth "
-          "rate it cannot hold",
+TEST_CASE("a growth-rate margin without the neutral modes binds in a tune, while on the full "
+          "growth rate it cannot hold",
           "[analysis][tune]") {
   const std::string dir = test::fresh_dir("tune_margin");
   const double h = 0.1, k_star = (1 - std::exp(-2 * h)) / h;  // ln(1 - k h) / h = -2
