@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "analysis/fit.hpp"
 #include "engine/simulator.hpp"
@@ -40,33 +41,27 @@ log: {{rate: 20, signals: [cmd.out, plant.encoders]}}
                      command, source_path("diagrams/plants/jackal.yaml"));
 }
 
-// Runs `yaml` with `overrides` and writes its log as a recording: t, cmd_L, cmd_R, w_L, w_R.
+// Runs `yaml` with `overrides` and writes its log as a recording: t, cmd_L, cmd_R, w_L,
+// w_R. With a `lag`, the encoder columns go in rows of their own, `lag` s after the
+// commands of their log row: the measurements of a recorder whose clock lags.
 void record(const std::string& yaml, const std::vector<Override>& overrides,
-            const std::string& csv) {
-  const RunResult run = run_yaml(yaml, overrides);
-  std::ofstream f(csv);
-  f << "t,cmd_L,cmd_R,w_L,w_R\n";
-  const auto& log = run.log;
-  for (std::size_t i = 0; i < log.rows(); ++i)
-    f << fmt::format("{},{},{},{},{}\n", log.t()[i], log.column("cmd.out[0]")[i],
-                     log.column("cmd.out[1]")[i], log.column("plant.encoders[0]")[i],
-                     log.column("plant.encoders[1]")[i]);
-}
-
-// As record, but the encoder columns in rows of their own, `lag` s after the commands
-// that the log row holds: the measurements of a recorder whose clock lags.
-void record_lagged(const std::string& yaml, const std::vector<Override>& overrides, double lag,
-                   const std::string& csv) {
+            const std::string& csv, std::optional<double> lag = std::nullopt) {
   const RunResult run = run_yaml(yaml, overrides);
   const auto& log = run.log;
+  const auto column = [&](const char* name, std::size_t i) {
+    return fmt::format("{}", log.column(name)[i]);
+  };
   std::vector<std::pair<double, std::string>> rows;
   for (std::size_t i = 0; i < log.rows(); ++i) {
-    rows.emplace_back(log.t()[i], fmt::format("{},{},{},,\n", log.t()[i], log.column("cmd.out[0]")[i],
-                                              log.column("cmd.out[1]")[i]));
-    rows.emplace_back(log.t()[i] + lag,
-                      fmt::format("{},,,{},{}\n", log.t()[i] + lag,
-                                  log.column("plant.encoders[0]")[i],
-                                  log.column("plant.encoders[1]")[i]));
+    const double t = log.t()[i];
+    const std::string cmd = column("cmd.out[0]", i) + "," + column("cmd.out[1]", i);
+    const std::string w = column("plant.encoders[0]", i) + "," + column("plant.encoders[1]", i);
+    if (!lag) {
+      rows.emplace_back(t, fmt::format("{},{},{}\n", t, cmd, w));
+      continue;
+    }
+    rows.emplace_back(t, fmt::format("{},{},,\n", t, cmd));
+    rows.emplace_back(t + *lag, fmt::format("{},,,{}\n", t + *lag, w));
   }
   std::sort(rows.begin(), rows.end());
   std::ofstream f(csv);
@@ -156,9 +151,9 @@ TEST_CASE("aidrive fit recovers a recording's delay between commands and measure
   // The truth: the encoders recorded 0.07 s after the commands (not a multiple of their
   // 0.05 s period), more Coulomb friction than shipped, 0.02 rad/s encoder noise.
   const double lag = 0.07, coulomb = 0.55;
-  record_lagged(box_diagram(kCommand),
-                {{"plant.drivetrain_coulomb", fmt::format("{}", coulomb)}, {"plant.seed", "7"}},
-                lag, (dir / "steps.csv").string());
+  record(box_diagram(kCommand),
+         {{"plant.drivetrain_coulomb", fmt::format("{}", coulomb)}, {"plant.seed", "7"}},
+         (dir / "steps.csv").string(), lag);
   std::ofstream((dir / "fit.yaml").string()) << R"(fit: box-delay
 diagram: box.yaml
 recordings:
