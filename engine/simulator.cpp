@@ -69,6 +69,8 @@ struct Simulator::Impl final : OdeSystem {
   // Stepping (Simulator::begin/advance): the instant the run stands before.
   std::int64_t step_tick = 0;
   bool step_reinit = false;
+  // The state was replaced (restore, set_state_vector): the solver restarts.
+  bool step_restart = false;
 
   // Continuous state.
   Vector xc;
@@ -349,7 +351,12 @@ struct Simulator::Impl final : OdeSystem {
   void integrate(double t0, double t1, bool reinit, double span) {
     if (!solver || t1 <= t0) return;
     t_major = t0;
-    if (reinit) solver->reset(t0);
+    if (step_restart) {
+      solver->restart(t0);
+      step_restart = false;
+    } else if (reinit) {
+      solver->reset(t0);
+    }
     solver->integrate(t0, t1, span);
   }
 
@@ -458,6 +465,7 @@ struct Simulator::Impl final : OdeSystem {
     init_solver();
     step_tick = 0;
     step_reinit = false;
+    step_restart = false;
   }
 
   // The first hit of any discrete block after `tick` (the log's schedule is not
@@ -820,6 +828,7 @@ void Simulator::restore(const Snapshot& s) {
     I.run[i].held = s.seen[i];
   }
   I.step_reinit = true;  // the solver's history belongs to another trajectory
+  I.step_restart = true;
 }
 
 void Simulator::freeze_sources() {
@@ -882,6 +891,7 @@ void Simulator::set_state_vector(const Vector& x) {
   for (auto& r : I.run)
     if (r.feeds_ode) r.held = r.y;
   I.step_reinit = true;
+  I.step_restart = true;
 }
 
 std::string Simulator::continuous_state_name(int i) const {

@@ -29,7 +29,11 @@ class Rosenbrock2Solver final : public Solver {
     steps_since_jacobian_ = jacobian_steps;  // form one at the first step
   }
 
-  void reset(double) override {}  // one-step: nothing to forget
+  void reset(double) override {}  // one-step: a hit keeps the Jacobian and its age
+
+  // Another trajectory's state: its Jacobian (and when the next is due) would
+  // make the restored run depend on what ran before; form one at the first step.
+  void restart(double) override { steps_since_jacobian_ = jacobian_steps; }
 
   void integrate(double t0, double, double span) override {
     auto steps = static_cast<long>(std::ceil(span / step_ - 1e-9));

@@ -55,6 +55,11 @@ class Solver {
   /// Something jumped at t (a discrete output reaching the ODE, an event): a
   /// solver with history forgets it before the next integrate().
   virtual void reset(double t) = 0;
+  /// The state was replaced by one of another trajectory (Simulator::restore,
+  /// set_state_vector): forget everything the method carries from the old one,
+  /// so that the same state always integrates alike whatever ran before (the
+  /// stability analysis' finite differences rest on it). Default: reset(t).
+  virtual void restart(double t) { reset(t); }
   /// Integrates x from t0 to t1 (`span` is t1 - t0, exact where the caller
   /// knows it from ticks). No discontinuity lies inside (t0, t1). Throws
   /// RuntimeError when the method fails.

@@ -201,6 +201,45 @@ TEST_CASE("a sampled integrator nothing reads has the multiplier 1 and is left o
   CHECK(r.growth_rate_without_neutral == Approx(std::log(0.5) / 0.1).epsilon(1e-6));
 }
 
+// A swinging damped pendulum (nonlinear: its Jacobian moves with the angle) under a
+// 10 Hz held controller, and its "position" p' = x[1] that nothing reads; the
+// fixed-step rosenbrock2 (step 0.03 s: 4 steps per period, a new Jacobian every 10).
+const char* const kPendulumWithPosition = R"(
+diagram: pendulum
+time: {duration: 1.0, solver: rosenbrock2, step: 0.03}
+blocks:
+  pend: {type: expression, dx: ["x[1]", "-4 * sin(x[0]) - 0.5 * x[1] + u[0]", "x[1]"],
+         x0: [1, 0, 0], y: ["x[0]"]}
+  sample: {type: zoh, rate: 10}
+  control: {type: gain, k: -1}
+wires: [pend.y -> sample.in, sample.out -> control.in, control.out -> pend.u]
+)";
+
+TEST_CASE("under rosenbrock2 a restored state integrates alike whatever ran before, so the "
+          "position of a nonlinear plant is found neutral") {
+  // The solver's Jacobian and its age belong to the trajectory that formed them: a
+  // restored snapshot starts afresh (Solver::restart), else the perturbed periods of
+  // the analysis differ by when each refreshed its Jacobian, not by the perturbation.
+  LoadedDiagram d = load_diagram_string(kPendulumWithPosition, all_blocks());
+  Simulator sim(*d.diagram, d.time);
+  sim.begin();
+  sim.advance(0.3);
+  const Snapshot s = sim.snapshot();
+  sim.advance(0.13);
+  sim.restore(s);
+  sim.advance(0.2);
+  const Vector first = sim.state_vector();
+  sim.restore(s);
+  sim.advance(0.07);  // wander off: another age of the Jacobian, then come back
+  sim.restore(s);
+  sim.advance(0.2);
+  CHECK((sim.state_vector() - first).cwiseAbs().maxCoeff() == 0.0);
+  sim.end();
+  const StabilityResult r = analyse(kPendulumWithPosition, 0.5);
+  CHECK(r.neutral_states == std::vector<std::string>{"pend.xc[2]"});
+  CHECK(r.growth_rate_without_neutral < -0.1);
+}
+
 TEST_CASE("a state that feeds back is not neutral, even with a zero eigenvalue elsewhere") {
   // Column j is zero but for the diagonal: neutral. Column 0 reads into 1: not, until 1 goes.
   Eigen::MatrixXd A(3, 3);
