@@ -41,6 +41,13 @@ std::optional<double> numeric(const YAML::Node& root, const YAML::Node& n) {
 
 std::string number_text(double v) { return fmt::format("{:.17g}", v); }
 
+// What a diagram's value is, for an error: "a list of 5 elements", "a number (4)".
+std::string shape_text(const YAML::Node& n) {
+  if (n.IsSequence()) return fmt::format("a list of {} element{}", n.size(), n.size() == 1 ? "" : "s");
+  if (n.IsMap()) return "a map";
+  return fmt::format("a single value ({})", n.Scalar());
+}
+
 std::vector<std::size_t> stage_metrics(const TuneSpec& spec, const TuneStage& st) {
   std::set<std::string> used;
   for (const auto& t : st.objective) used.insert(t.metric);
@@ -51,7 +58,8 @@ std::vector<std::size_t> stage_metrics(const TuneSpec& spec, const TuneStage& st
   return out;
 }
 
-// The scenario's overrides, the command line's, noise off and the seed.
+}  // namespace
+
 std::vector<Override> scenario_overrides(const TuneScenario& sc, const TuneOptions& opt,
                                          const LoadedDiagram& base, const long* seed) {
   std::vector<Override> o = sc.overrides;
@@ -63,9 +71,30 @@ std::vector<Override> scenario_overrides(const TuneScenario& sc, const TuneOptio
   return o;
 }
 
+namespace {
+
 const std::vector<std::string>& scenarios_of(const std::vector<std::string>& named,
                                              const std::vector<std::string>& stage) {
   return named.empty() ? stage : named;
+}
+
+// The stage's growth-rate metrics that no objective term or constraint of the stage
+// uses on this scenario: its runs skip them (each costs a stability analysis).
+std::vector<std::string> skipped_analyses(const TuneSpec& spec, const TuneStage& st,
+                                          const std::string& scenario) {
+  auto on_scenario = [&](const std::vector<std::string>& named) {
+    return named.empty() || std::find(named.begin(), named.end(), scenario) != named.end();
+  };
+  std::vector<std::string> skip;
+  for (std::size_t i : stage_metrics(spec, st)) {
+    const MetricSpec& m = spec.metrics[i];
+    if (m.kind != "growth_rate" && m.kind != "growth_rate_without_neutral") continue;
+    bool used = false;
+    for (const auto& t : st.objective) used = used || (t.metric == m.name && on_scenario(t.scenarios));
+    for (const auto& c : st.constraints) used = used || (c.metric == m.name && on_scenario(c.scenarios));
+    if (!used) skip.push_back(m.name);
+  }
+  return skip;
 }
 
 // Fills e.objective, constraints, violations and penalised from the per-scenario metrics.
@@ -122,14 +151,16 @@ void resolve_starts(TuneSpec& spec, const Registry& registry, const std::vector<
   }
   const YAML::Node root = YAML::Load(d.resolved);
   for (auto& p : spec.parameters) {
-    YAML::Node n = value_node(root, p);
-    if (p.element >= 0 && n) {
-      if (!n.IsSequence() || static_cast<int>(n.size()) <= p.element)
-        throw InputError(fmt::format("parameter '{}': '{}.{}' of diagram '{}' is not a list "
-                                     "with an element {}",
-                                     p.path, p.block, p.name, first.diagram, p.element),
+    const YAML::Node given = value_node(root, p);
+    YAML::Node n = given;  // a handle: assigning to it would rewrite the diagram's node
+    if (p.element >= 0 && given) {
+      if (!given.IsSequence() || static_cast<int>(given.size()) <= p.element)
+        throw InputError(fmt::format("parameter '{}': '{}.{}' of diagram '{}' is {}, so it has "
+                                     "no element {} (elements count from 0)",
+                                     p.path, p.block, p.name, first.diagram, shape_text(given),
+                                     p.element),
                          p.where);
-      n = n[p.element];
+      n.reset(given[p.element]);
     } else if (p.element >= 0) {
       throw InputError(fmt::format("parameter '{}': diagram '{}' does not set '{}.{}', so its "
                                    "elements cannot be tuned one by one",
@@ -164,9 +195,10 @@ std::vector<Override> parameter_overrides(const TuneSpec& spec, const std::vecto
     if (!lists.count(key)) {
       const YAML::Node n = value_node(root, p);
       if (!n || !n.IsSequence() || static_cast<int>(n.size()) <= p.element)
-        throw InputError(fmt::format("parameter '{}': diagram '{}' has no list '{}' with an "
-                                     "element {}",
-                                     p.path, diagram.path, key, p.element),
+        throw InputError(fmt::format("parameter '{}': '{}' of diagram '{}' is {}, so it has no "
+                                     "element {} (elements count from 0)",
+                                     p.path, key, diagram.path, n ? shape_text(n) : "not set",
+                                     p.element),
                          p.where);
       lists[key] = YAML::Clone(n);
       order.push_back(key);
@@ -214,6 +246,7 @@ void add_runs(const TuneSpec& spec, const TuneStage& st, const Registry& registr
       r.diagram = sc.diagram;
       r.figure = false;
       r.where = sc.where;
+      r.skip_metrics = skipped_analyses(spec, st, sc.name);
       r.overrides = scenario_overrides(sc, opt, base, sc.seeds.empty() ? nullptr : &seed);
       r.overrides.insert(r.overrides.end(), params.begin(), params.end());
       load_diagram_file(r.diagram, registry, r.overrides);  // a bad run fails here, alone

@@ -113,6 +113,24 @@ TEST_CASE("tune parameters start at the diagram's values and set whole lists ele
   CHECK(std::stod(sets[0].value) == 0.02);
   CHECK(sets[2].key == "layer.sigma_y");
   CHECK(sets[2].value == "[0.01, 7]");
+  // Two elements of one list: each starts at its own value, and one override sets both.
+  const std::string two = tune_file(
+      "tune_two_elements",
+      toy_body("  - {path: \"layer.sigma_y[0]\", min: 0.001, max: 1, scale: log}\n"
+               "  - {path: \"layer.sigma_y[1]\", min: 1, max: 1000, scale: log}"));
+  TuneSpec pair = load_tune(two);
+  resolve_starts(pair, test::all_blocks(), {});
+  CHECK(pair.parameters[0].start == 0.01);
+  CHECK(pair.parameters[1].start == 100);
+  const auto both = parameter_overrides(pair, {0.5, 7}, d);
+  REQUIRE(both.size() == 1);
+  CHECK(both[0].value == "[0.5, 7]");
+  // An element beyond the list: the error says what the diagram's value is.
+  const std::string beyond =
+      tune_file("tune_beyond", toy_body("  - {path: \"layer.sigma_y[2]\", min: 1, max: 1000}"));
+  TuneSpec past = load_tune(beyond);
+  CHECK_THROWS_WITH(resolve_starts(past, test::all_blocks(), {}),
+                    Catch::Contains("is a list of 2 elements, so it has no element 2"));
   // A parameter the diagram leaves to its default needs a start.
   const std::string no_value =
       tune_file("tune_no_value", toy_body("  - {path: layer.kappa_v, min: 0.1, max: 10}"));
