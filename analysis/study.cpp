@@ -213,7 +213,7 @@ Study load_study(const std::string& path) {
   for (const auto& r : runs) {
     RunSpec spec;
     spec.where = at(r, path);
-    check_keys(r, path, "run", {"name", "diagram", "group", "figure", "set"});
+    check_keys(r, path, "run", {"name", "diagram", "group", "figure", "set", "skip_metrics"});
     spec.name = text(r["name"], path, "run name");
     if (!names.insert(spec.name).second)
       throw InputError(fmt::format("duplicate run name '{}'", spec.name), spec.where);
@@ -224,12 +224,23 @@ Study load_study(const std::string& path) {
     spec.figure = r["figure"] ? flag(r["figure"], path, "run figure") : run_figures;
     spec.overrides = defaults;
     for (auto& o : overrides(r["set"], path)) spec.overrides.push_back(o);
+    if (YAML::Node k = r["skip_metrics"]) {
+      if (!k.IsSequence()) throw InputError("'skip_metrics' must be a list of metric names", at(k, path));
+      for (const auto& n : k) spec.skip_metrics.push_back(text(n, path, "skip_metrics"));
+    }
     s.runs.push_back(std::move(spec));
   }
   if (YAML::Node ms = root["metrics"]) {
     if (!ms.IsSequence()) throw InputError("'metrics' must be a list", at(ms, path));
     for (const auto& m : ms) s.metrics.push_back(parse_metric(m, path));
   }
+  for (const auto& r : s.runs)
+    for (const auto& name : r.skip_metrics)
+      if (std::none_of(s.metrics.begin(), s.metrics.end(),
+                       [&](const MetricSpec& m) { return m.name == name; }))
+        throw InputError(fmt::format("run '{}': skip_metrics names '{}', not a metric of the study",
+                                     r.name, name),
+                         r.where);
   return s;
 }
 
@@ -505,6 +516,10 @@ struct Tee : LogSink {
 void compute_metrics(const Study& s, const RunSpec& r, const MemoryLog& mem,
                      const Registry& registry, const StudyOptions& opt, RunOutcome& o) {
   for (const auto& m : s.metrics) {
+    if (std::find(r.skip_metrics.begin(), r.skip_metrics.end(), m.name) != r.skip_metrics.end()) {
+      o.values[m.name] = std::nullopt;  // not this run's: no value
+      continue;
+    }
     if (!is_growth_rate(m.kind)) {
       o.values[m.name] = compute_metric(m, mem, o.ok);
       continue;
@@ -701,6 +716,7 @@ std::string fingerprint(const Study& s, const RunSpec& r, const StudyOptions& op
   std::string text = fmt::format("{}\n{}\n{}\n{}\n", r.name, r.diagram, r.group,
                                  opt.figures && r.figure);
   for (const auto& o : override_texts(r, opt)) text += o + "\n";
+  for (const auto& m : r.skip_metrics) text += "skip " + m + "\n";
   for (const auto& m : s.metrics)
     text += fmt::format("{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}\n", m.name, m.kind, m.signal,
                         fmt::join(m.alternatives, ","), m.target, m.from, m.band, m.window_from,
@@ -835,6 +851,11 @@ void write_study_file(const Study& s, const std::vector<const RunSpec*>& runs,
     e << YAML::Key << "diagram" << YAML::Value << r->diagram;
     if (!r->group.empty()) e << YAML::Key << "group" << YAML::Value << r->group;
     e << YAML::Key << "figure" << YAML::Value << r->figure;
+    if (!r->skip_metrics.empty()) {
+      e << YAML::Key << "skip_metrics" << YAML::Value << YAML::BeginSeq;
+      for (const auto& m : r->skip_metrics) e << YAML::DoubleQuoted << m;
+      e << YAML::EndSeq;
+    }
     e << YAML::Key << "set" << YAML::Value << YAML::BeginSeq;
     for (const auto& o : override_texts(*r, opt)) e << YAML::DoubleQuoted << o;
     e << YAML::EndSeq << YAML::EndMap;

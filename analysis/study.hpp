@@ -47,6 +47,9 @@ struct RunSpec {
   std::string name, diagram, group;
   std::vector<Override> overrides;
   bool figure = true;  ///< draw this run's own figure (its diagram's plot section)
+  /// Metrics of the study this run does not compute (no value): `skip_metrics`,
+  /// e.g. a stability analysis that only some runs need.
+  std::vector<std::string> skip_metrics;
   std::string where;
 };
 

@@ -151,6 +151,12 @@ struct TuneOptions {
   std::function<void(const std::string&)> message;   ///< other lines
 };
 
+/// A scenario's run overrides: its own, the command line's (opt.overrides), every
+/// noise parameter of `base` (the scenario's diagram) at 0 unless `noise`, and every
+/// noise seed at `*seed` when given.
+std::vector<Override> scenario_overrides(const TuneScenario& sc, const TuneOptions& opt,
+                                         const LoadedDiagram& base, const long* seed);
+
 /// The study options of the tune's runs (jobs, executor, SLURM, stop).
 StudyOptions study_options(const TuneOptions& options);
 

@@ -120,9 +120,23 @@ std::vector<ComparePanel> validation_panels(const TuneSpec& spec) {
   return out;
 }
 
+// The validation's and the experiments' study options: on the tune's executor
+// (--on slurm: one array), not stopped by Ctrl-C, passing on only warnings and
+// SLURM's lines.
+StudyOptions quiet_study_options(const TuneOptions& opt, bool figures) {
+  StudyOptions so = study_options(opt);
+  so.stop = nullptr;
+  so.figures = figures;
+  so.progress = [message = opt.message](const std::string& line) {
+    if (message && (line.rfind("warning", 0) == 0 || line.rfind("slurm:", 0) == 0))
+      message(line);
+  };
+  return so;
+}
+
 // Every scenario with the start values and with the tuned ones.
-std::vector<RunOutcome> validate(const TuneSpec& spec, const TuneResult& r,
-                                 const Registry& registry, const TuneOptions& opt, bool figures,
+std::vector<RunOutcome> validate(const TuneSpec& spec, const Registry& registry,
+                                 const TuneOptions& opt, bool figures,
                                  const std::vector<Override>& start_sets,
                                  const std::vector<Override>& tuned_sets, Study& study) {
   study.name = spec.name + "-validation";
@@ -142,28 +156,15 @@ std::vector<RunOutcome> validate(const TuneSpec& spec, const TuneResult& r,
       run.diagram = sc.diagram;
       run.figure = false;
       run.where = sc.where;
-      run.overrides = sc.overrides;
-      run.overrides.insert(run.overrides.end(), opt.overrides.begin(), opt.overrides.end());
-      if (!sc.noise || !sc.seeds.empty()) {
-        const LoadedDiagram base = load_diagram_file(sc.diagram, registry, run.overrides);
-        if (!sc.noise)
-          for (const auto& p : base.noise_params) run.overrides.push_back({p, "0"});
-        if (!sc.seeds.empty())
-          for (const auto& s : base.seeds)
-            run.overrides.push_back({s.first, std::to_string(sc.seeds.front())});
-      }
+      std::vector<Override> own = sc.overrides;
+      own.insert(own.end(), opt.overrides.begin(), opt.overrides.end());
+      const LoadedDiagram base = load_diagram_file(sc.diagram, registry, own);
+      const long seed = sc.seeds.empty() ? 0 : sc.seeds.front();
+      run.overrides = scenario_overrides(sc, opt, base, sc.seeds.empty() ? nullptr : &seed);
       run.overrides.insert(run.overrides.end(), which->begin(), which->end());
       study.runs.push_back(std::move(run));
     }
-  (void)r;
-  StudyOptions so = study_options(opt);  // on the tune's executor: --on slurm, one array
-  so.stop = nullptr;
-  so.figures = figures;
-  so.progress = [&](const std::string& line) {
-    if (opt.message && (line.rfind("warning", 0) == 0 || line.rfind("slurm:", 0) == 0))
-      opt.message(line);
-  };
-  return run_study(study, registry, so);
+  return run_study(study, registry, quiet_study_options(opt, figures));
 }
 
 // The runs of the `experiments:` study to re-run: those named, else every one on the
@@ -210,14 +211,7 @@ std::vector<RunOutcome> validate_experiments(const TuneSpec& spec, const Registr
     throw InputError(fmt::format("experiments: study '{}' has no run on diagram '{}'",
                                  spec.experiments, spec.scenarios.front().diagram),
                      spec.path);
-  StudyOptions so = study_options(opt);  // on the tune's executor, as the validation
-  so.stop = nullptr;
-  so.figures = false;
-  so.progress = [&](const std::string& line) {
-    if (opt.message && (line.rfind("warning", 0) == 0 || line.rfind("slurm:", 0) == 0))
-      opt.message(line);
-  };
-  return run_study(study, registry, so);
+  return run_study(study, registry, quiet_study_options(opt, false));
 }
 
 // A table of outcomes: one row per run, one column per metric.
@@ -337,7 +331,7 @@ std::string write_tune_outputs(const TuneSpec& spec, const TuneResult& r, const 
   if (!warning.empty() && opt.message) opt.message("warning: figures skipped: " + warning);
   Study study;
   const std::vector<RunOutcome> validation =
-      validate(spec, r, registry, opt, figures && warning.empty(), start, tuned, study);
+      validate(spec, registry, opt, figures && warning.empty(), start, tuned, study);
   const std::string report = spec.report;
   if (!fs::path(report).parent_path().empty()) fs::create_directories(fs::path(report).parent_path());
   Study experiments;

@@ -103,4 +103,38 @@ TEST_CASE("a growth-rate margin without the neutral modes binds in a tune, while
   CHECK_FALSE(full.feasible);  // the position's multiplier 1: growth rate 0 whatever k
   CHECK(full.binding == "growth@loop<=-2");
 }
+
+TEST_CASE("a tune analyses stability only on the scenarios whose terms use the margin",
+          "[analysis][tune]") {
+  // The margin constrained on `loop` only: the runs of `again` skip the analysis.
+  const std::string dir = test::fresh_dir("tune_margin_skip");
+  std::ofstream(dir + "/loop.yaml") << kLoop;
+  const std::string path = dir + "/skip.yaml";
+  std::ofstream(path) << fmt::format(
+      R"(tune: skip
+out: {out}
+parameters:
+  - {{path: k.k, min: -9, max: -0.5, start: -5}}
+scenarios:
+  - {{name: loop, diagram: {diagram}}}
+  - {{name: again, diagram: {diagram}}}
+metrics:
+  - {{name: effort, kind: peak, signal: "k.out[0]", window: [0, 1]}}
+  - {{name: growth, kind: growth_rate_without_neutral, at: 0.3}}
+objective:
+  - {{metric: effort}}
+constraints:
+  - {{metric: growth, max: -2, scenarios: [loop]}}
+optimiser: {{global: none, local: sbplx}}
+budget: {{evaluations: 2}}
+)",
+      fmt::arg("out", dir + "/out"), fmt::arg("diagram", dir + "/loop.yaml"));
+  TuneSpec spec = load_tune(path);
+  resolve_starts(spec, test::all_blocks(), {});
+  const TuneResult r = run_tune(spec, test::all_blocks(), TuneOptions{});
+  const Evaluation& start = r.stages[0].best_eval;
+  CHECK(start.metrics.count("loop:growth") == 1);
+  CHECK(start.metrics.count("again:growth") == 0);  // not analysed
+  CHECK(start.metrics.count("again:effort") == 1);  // its other metrics are
+}
 #endif
