@@ -3,7 +3,8 @@
 # controller's (docs/results/auto_tuning.md) and the non-hierarchical one's
 # (docs/results/auto_tuning_nonhierarchical.md), each tuned from the hand tuning and
 # validated on its scenarios and on its thesis experiments
-# (diagrams/experiments/thesis_experiments.yaml), with the figures in docs/figures.
+# (diagrams/experiments/thesis_experiments.yaml), with the figures in docs/figures
+# and each tune's overlay (OUT/tuned.yaml) copied to docs/results/<tune>.tuned.yaml.
 # About 10 minutes on a loaded 2-core machine. Extra arguments go to both tunes
 # (e.g. --resume to rebuild the reports from the journals in runs/tune/ in seconds,
 # or --budget-scale 0.5).
@@ -18,5 +19,8 @@ for file in diagrams/tuning/hierarchical_tune.yaml diagrams/tuning/nonhierarchic
   started=$SECONDS
   echo "== aidrive tune $file $*"
   "$aidrive" tune "$file" "$@"
+  name=$(sed -n 's/^tune: *//p' "$file")
+  out=$(sed -n 's/^out: *//p' "$file")
+  cp "${out:-runs/tune/$name}/tuned.yaml" "docs/results/$name.tuned.yaml"
   echo "== $file: $((SECONDS - started)) s wall"
 done

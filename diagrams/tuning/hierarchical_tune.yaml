@@ -12,10 +12,14 @@
 #     the wheel speeds stay below 20 rad/s (`stable`);
 #   - noise off (a 2 % band is the size of the encoder noise, docs/tuning.md), the
 #     fast solver (rosenbrock2 at 0.5 ms), 3 s runs.
-#   The stability margin (growth_rate_without_neutral: the largest growth rate once
-#   the plant's pose and wheel angles, integrators nothing reads, are left out;
-#   docs/stability.md) is reported for every scenario in the validation; it is not a
-#   constraint, because one analysis costs about as much as 20 evaluations here.
+#   - stable with a margin: on the circle on the box, the largest growth rate once the
+#     plant's pose and wheel angles (integrators nothing reads) are left out
+#     (growth_rate_without_neutral, docs/stability.md) is at most -1 1/s: every mode
+#     of the loop decays at least e-fold per second (the hand tuning: -11.8 1/s). One
+#     scenario only: the analysis at the end of the run costs about one more run per
+#     evaluation, and the slow modes it guards against are the controller's (the top
+#     layer's beliefs), the same on the four scenarios. The validation reports the
+#     margin on all four.
 #   The validation also re-runs the thesis' experiments of this controller
 #   (diagrams/experiments/thesis_experiments.yaml) with the start and the tuned values.
 #
@@ -70,6 +74,7 @@ constraints:
   - {metric: "w_L overshoot [%]", max: 5, scenarios: [circle-box, pivot-box]}
   - {metric: "w_R overshoot [%]", max: 5, scenarios: [circle-box, pivot-box]}
   - {metric: stable, min: 1}
+  - {metric: "margin [1/s]", max: -1, scenarios: [circle-box]}
 stages:
   # 1. The bottom layer: its action and belief rates and the encoder variance, on the box.
   - name: bottom layer
@@ -80,15 +85,15 @@ stages:
       - {metric: "IAE w_R circle", scenarios: [circle-box]}
       - {metric: "IAE w_L pivot", scenarios: [pivot-box]}
       - {metric: "IAE w_R pivot", scenarios: [pivot-box]}
-    budget: {evaluations: 600}
+    budget: {evaluations: 500}
   # 2. The top layer's beliefs: rate and prior variance, on the box and the ground.
   - name: top layer
     parameters: [top.kappa_x, top.sigma_x]
-    budget: {evaluations: 450}
+    budget: {evaluations: 350}
   # 3. The causal states: kappa_v and the coefficient c on the message from below.
   - name: causal states
     parameters: [top.kappa_v, top.c]
-    budget: {evaluations: 450}
+    budget: {evaluations: 350}
 experiments:
   study: diagrams/experiments/thesis_experiments.yaml
   runs: [h-1-pivot-box, h-2-circle-box, h-3-pivot-ground, h-4-circle-ground,

@@ -12,10 +12,11 @@
 #   - constraints, on the box: both wheels settle (2 %) within 0.5 s with at most 5 %
 #     overshoot; everywhere: every run completes with the wheel speeds below 20 rad/s;
 #   - noise off, the fast solver (rosenbrock2 at 0.5 ms), 3 s runs.
-#   The stability margin (growth_rate_without_neutral: the largest growth rate once
-#   the plant's pose and wheel angles are left out, docs/stability.md) is reported for
-#   every scenario in the validation; it is not a constraint, because one analysis
-#   costs about as much as 20 evaluations here.
+#   - stable with a margin: on the circle on the box, the largest growth rate once the
+#     plant's pose and wheel angles are left out (growth_rate_without_neutral,
+#     docs/stability.md) is at most -1 1/s (the hand tuning: -14.5 1/s); one scenario
+#     only, as in the hierarchical tune (about one more run per evaluation). The
+#     validation reports the margin on all four.
 #
 #   aidrive tune diagrams/tuning/nonhierarchical_tune.yaml -j2
 #
@@ -65,6 +66,7 @@ constraints:
   - {metric: "w_L overshoot [%]", max: 5, scenarios: [circle-box, pivot-box]}
   - {metric: "w_R overshoot [%]", max: 5, scenarios: [circle-box, pivot-box]}
   - {metric: stable, min: 1}
+  - {metric: "margin [1/s]", max: -1, scenarios: [circle-box]}
 stages:
   # 1. The beliefs: their rate, the generalized time constant and the prior's variance.
   - name: beliefs
