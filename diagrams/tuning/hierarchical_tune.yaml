@@ -16,7 +16,7 @@
 #     plant's pose and wheel angles (integrators nothing reads) are left out
 #     (growth_rate_without_neutral, docs/stability.md) is at most -1 1/s: every mode
 #     of the loop decays at least e-fold per second (the hand tuning: -11.8 1/s). One
-#     scenario only: the analysis at the end of the run costs about one more run per
+#     scenario only: the analysis at the end of the run costs about 1.5 runs more per
 #     evaluation, and the slow modes it guards against are the controller's (the top
 #     layer's beliefs), the same on the four scenarios. The validation reports the
 #     margin on all four.

@@ -15,7 +15,7 @@
 #   - stable with a margin: on the circle on the box, the largest growth rate once the
 #     plant's pose and wheel angles are left out (growth_rate_without_neutral,
 #     docs/stability.md) is at most -1 1/s (the hand tuning: -14.5 1/s); one scenario
-#     only, as in the hierarchical tune (about one more run per evaluation). The
+#     only, as in the hierarchical tune (about 1.5 runs more per evaluation). The
 #     validation reports the margin on all four.
 #
 #   aidrive tune diagrams/tuning/nonhierarchical_tune.yaml -j2
