@@ -225,7 +225,8 @@ Study load_study(const std::string& path) {
     spec.overrides = defaults;
     for (auto& o : overrides(r["set"], path)) spec.overrides.push_back(o);
     if (YAML::Node k = r["skip_metrics"]) {
-      if (!k.IsSequence()) throw InputError("'skip_metrics' must be a list of metric names", at(k, path));
+      if (!k.IsSequence())
+        throw InputError("'skip_metrics' must be a list of metric names", at(k, path));
       for (const auto& n : k) spec.skip_metrics.push_back(text(n, path, "skip_metrics"));
     }
     s.runs.push_back(std::move(spec));

@@ -43,7 +43,8 @@ std::string number_text(double v) { return fmt::format("{:.17g}", v); }
 
 // What a diagram's value is, for an error: "a list of 5 elements", "a number (4)".
 std::string shape_text(const YAML::Node& n) {
-  if (n.IsSequence()) return fmt::format("a list of {} element{}", n.size(), n.size() == 1 ? "" : "s");
+  if (n.IsSequence())
+    return fmt::format("a list of {} element{}", n.size(), n.size() == 1 ? "" : "s");
   if (n.IsMap()) return "a map";
   return fmt::format("a single value ({})", n.Scalar());
 }
@@ -90,8 +91,10 @@ std::vector<std::string> skipped_analyses(const TuneSpec& spec, const TuneStage&
     const MetricSpec& m = spec.metrics[i];
     if (m.kind != "growth_rate" && m.kind != "growth_rate_without_neutral") continue;
     bool used = false;
-    for (const auto& t : st.objective) used = used || (t.metric == m.name && on_scenario(t.scenarios));
-    for (const auto& c : st.constraints) used = used || (c.metric == m.name && on_scenario(c.scenarios));
+    for (const auto& t : st.objective)
+      used = used || (t.metric == m.name && on_scenario(t.scenarios));
+    for (const auto& c : st.constraints)
+      used = used || (c.metric == m.name && on_scenario(c.scenarios));
     if (!used) skip.push_back(m.name);
   }
   return skip;
@@ -155,11 +158,11 @@ void resolve_starts(TuneSpec& spec, const Registry& registry, const std::vector<
     YAML::Node n = given;  // a handle: assigning to it would rewrite the diagram's node
     if (p.element >= 0 && given) {
       if (!given.IsSequence() || static_cast<int>(given.size()) <= p.element)
-        throw InputError(fmt::format("parameter '{}': '{}.{}' of diagram '{}' is {}, so it has "
-                                     "no element {} (elements count from 0)",
-                                     p.path, p.block, p.name, first.diagram, shape_text(given),
-                                     p.element),
-                         p.where);
+        throw InputError(
+            fmt::format("parameter '{}': '{}.{}' of diagram '{}' is {}, so it has "
+                        "no element {} (elements count from 0)",
+                        p.path, p.block, p.name, first.diagram, shape_text(given), p.element),
+            p.where);
       n.reset(given[p.element]);
     } else if (p.element >= 0) {
       throw InputError(fmt::format("parameter '{}': diagram '{}' does not set '{}.{}', so its "
@@ -195,11 +198,11 @@ std::vector<Override> parameter_overrides(const TuneSpec& spec, const std::vecto
     if (!lists.count(key)) {
       const YAML::Node n = value_node(root, p);
       if (!n || !n.IsSequence() || static_cast<int>(n.size()) <= p.element)
-        throw InputError(fmt::format("parameter '{}': '{}' of diagram '{}' is {}, so it has no "
-                                     "element {} (elements count from 0)",
-                                     p.path, key, diagram.path, n ? shape_text(n) : "not set",
-                                     p.element),
-                         p.where);
+        throw InputError(
+            fmt::format("parameter '{}': '{}' of diagram '{}' is {}, so it has no "
+                        "element {} (elements count from 0)",
+                        p.path, key, diagram.path, n ? shape_text(n) : "not set", p.element),
+            p.where);
       lists[key] = YAML::Clone(n);
       order.push_back(key);
     }

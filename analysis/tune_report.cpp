@@ -128,8 +128,7 @@ StudyOptions quiet_study_options(const TuneOptions& opt, bool figures) {
   so.stop = nullptr;
   so.figures = figures;
   so.progress = [message = opt.message](const std::string& line) {
-    if (message && (line.rfind("warning", 0) == 0 || line.rfind("slurm:", 0) == 0))
-      message(line);
+    if (message && (line.rfind("warning", 0) == 0 || line.rfind("slurm:", 0) == 0)) message(line);
   };
   return so;
 }

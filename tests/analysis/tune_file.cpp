@@ -114,10 +114,10 @@ TEST_CASE("tune parameters start at the diagram's values and set whole lists ele
   CHECK(sets[2].key == "layer.sigma_y");
   CHECK(sets[2].value == "[0.01, 7]");
   // Two elements of one list: each starts at its own value, and one override sets both.
-  const std::string two = tune_file(
-      "tune_two_elements",
-      toy_body("  - {path: \"layer.sigma_y[0]\", min: 0.001, max: 1, scale: log}\n"
-               "  - {path: \"layer.sigma_y[1]\", min: 1, max: 1000, scale: log}"));
+  const std::string two =
+      tune_file("tune_two_elements",
+                toy_body("  - {path: \"layer.sigma_y[0]\", min: 0.001, max: 1, scale: log}\n"
+                         "  - {path: \"layer.sigma_y[1]\", min: 1, max: 1000, scale: log}"));
   TuneSpec pair = load_tune(two);
   resolve_starts(pair, test::all_blocks(), {});
   CHECK(pair.parameters[0].start == 0.01);
