@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "analysis/study.hpp"
 #include "tests/support/cli_helpers.hpp"
@@ -74,4 +75,35 @@ TEST_CASE("a study without gnuplot skips its figures with a warning", "[analysis
   REQUIRE(lines.size() == 2);
   CHECK(lines.back().find("warning: figures skipped") != std::string::npos);
   CHECK(fs::exists(study.report));
+}
+
+TEST_CASE("a run's skip_metrics leaves those metrics without a value, and must name the study's",
+          "[analysis][study]") {
+  const fs::path dir = fs::temp_directory_path() / "aidrive_study_skip";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string diagram = aidrive::test::source_path("examples/damped_oscillator.yaml");
+  auto write = [&](const std::string& skip) {
+    const std::string path = (dir / "skip.yaml").string();
+    std::ofstream(path) << "study: skip\nlogs: " << (dir / "logs").string()
+                        << "\nreport: " << (dir / "RESULTS.md").string()
+                        << "\nfigures: " << (dir / "figures").string() << "\nruns:\n"
+                        << "  - {name: all, diagram: " << diagram << ", set: [time.duration=2]}\n"
+                        << "  - {name: some, diagram: " << diagram
+                        << ", set: [time.duration=2], skip_metrics: [" << skip << "]}\n"
+                        << "metrics:\n  - {name: final, kind: mean, signal: \"plant.out[0]\"}\n"
+                        << "  - {name: peak, kind: peak, signal: \"plant.out[0]\"}\n";
+    return path;
+  };
+  auto study = aidrive::load_study(write("final"));
+  REQUIRE(study.runs[1].skip_metrics == std::vector<std::string>{"final"});
+  aidrive::StudyOptions opt;
+  opt.figures = false;
+  const auto out = aidrive::run_study(study, aidrive::test::all_blocks(), opt);
+  REQUIRE(out.size() == 2);
+  CHECK(out[0].values.at("final").has_value());
+  CHECK_FALSE(out[1].values.at("final").has_value());
+  CHECK(out[1].values.at("peak").has_value());
+  CHECK_THROWS_WITH(aidrive::load_study(write("fnal")),
+                    Catch::Contains("run 'some': skip_metrics names 'fnal', not a metric"));
 }
