@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <iterator>
+#include <map>
+#include <tuple>
 
 #include "engine/suggest.hpp"
 
@@ -42,11 +44,6 @@ const std::vector<Function>& functions() {
   return list;
 }
 
-// Value and local partial derivatives d/da, d/db of one operation.
-struct Local {
-  double v, pa, pb;
-};
-
 [[gnu::always_inline]] inline double apply(Op op, double a, double b, double c) {
   switch (op) {
     case Op::add: return a + b;
@@ -72,71 +69,20 @@ struct Local {
     case Op::min: return a <= b ? a : b;
     case Op::max: return a >= b ? a : b;
     case Op::sincos: return std::sin(a);  // its first result; the tape stores both
+    case Op::sign: return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0);
+    case Op::log_positive: return a > 0 ? std::log(a) : 0.0;
+    case Op::pick_le:
+    case Op::pick_ge:
     case Op::end:
     case Op::fused_first: break;
   }
   return 0.0;
 }
 
-[[gnu::always_inline]] inline Local differentiate(Op op, double a, double b, double c) {
-  switch (op) {
-    case Op::add: return {a + b, 1.0, 1.0};
-    case Op::sub: return {a - b, 1.0, -1.0};
-    case Op::mul: return {a * b, b, a};
-    case Op::div: {
-      const double v = a / b, inv = 1.0 / b;
-      return {v, inv, -v * inv};
-    }
-    case Op::neg: return {-a, -1.0, 0.0};
-    case Op::square: return {a * a, 2.0 * a, 0.0};
-    case Op::pow_const: return {std::pow(a, c), c * std::pow(a, c - 1.0), 0.0};
-    case Op::pow: {
-      const double v = std::pow(a, b);
-      // d/db a^b = a^b log a, defined for a > 0 (0 where b does not move it off a <= 0)
-      return {v, b * std::pow(a, b - 1.0), a > 0 ? v * std::log(a) : 0.0};
-    }
-    case Op::sin: return {std::sin(a), std::cos(a), 0.0};
-    case Op::cos: return {std::cos(a), -std::sin(a), 0.0};
-    case Op::tan: {
-      const double v = std::tan(a);
-      return {v, 1.0 + v * v, 0.0};
-    }
-    case Op::asin: return {std::asin(a), 1.0 / std::sqrt(1.0 - a * a), 0.0};
-    case Op::acos: return {std::acos(a), -1.0 / std::sqrt(1.0 - a * a), 0.0};
-    case Op::atan: return {std::atan(a), 1.0 / (1.0 + a * a), 0.0};
-    case Op::exp: {
-      const double v = std::exp(a);
-      return {v, v, 0.0};
-    }
-    case Op::log: return {std::log(a), 1.0 / a, 0.0};
-    case Op::sqrt: {
-      const double v = std::sqrt(a);
-      return {v, 0.5 / v, 0.0};
-    }
-    case Op::tanh: {
-      const double v = std::tanh(a);
-      return {v, 1.0 - v * v, 0.0};
-    }
-    case Op::abs: return {std::abs(a), a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0), 0.0};
-    case Op::atan2: {  // atan2(y = a, x = b)
-      const double r2 = a * a + b * b;
-      return {std::atan2(a, b), b / r2, -a / r2};
-    }
-    case Op::min: return a <= b ? Local{a, 1.0, 0.0} : Local{b, 0.0, 1.0};
-    case Op::max: return a >= b ? Local{a, 1.0, 0.0} : Local{b, 0.0, 1.0};
-    case Op::sincos: {  // sin a, d sin = cos a, d cos = -sin a (pb: the cos slot's partial)
-      const double s = std::sin(a), co = std::cos(a);
-      return {s, co, -s};
-    }
-    case Op::end:
-    case Op::fused_first: break;
-  }
-  return {0.0, 0.0, 0.0};
-}
-
 bool unary(Op op) {
   return !(op == Op::add || op == Op::sub || op == Op::mul || op == Op::div || op == Op::pow ||
-           op == Op::atan2 || op == Op::min || op == Op::max);
+           op == Op::atan2 || op == Op::min || op == Op::max || op == Op::pick_le ||
+           op == Op::pick_ge);
 }
 
 }  // namespace
@@ -461,6 +407,365 @@ std::vector<std::vector<bool>> Program::check(const std::vector<std::string>& ex
   return uses;
 }
 
+// sin(x) and cos(x) of the same slot (a rotation: v cos(h), v sin(h); a sin and the
+// cos of its derivative) become one sincos at the first of the two: libm computes
+// both for the price of about one.
+namespace {
+
+void fuse_sin_cos(std::vector<Instruction>& tape) {
+  for (std::size_t i = 0; i < tape.size(); ++i) {
+    Instruction& first = tape[i];
+    if (first.op != Op::sin && first.op != Op::cos) continue;
+    const Op other = first.op == Op::sin ? Op::cos : Op::sin;
+    for (std::size_t j = i + 1; j < tape.size(); ++j) {
+      if (tape[j].op != other || tape[j].a != first.a) continue;
+      const int sin_slot = first.op == Op::sin ? first.out : tape[j].out;
+      const int cos_slot = first.op == Op::sin ? tape[j].out : first.out;
+      first.op = Op::sincos;
+      first.out = sin_slot;
+      first.out2 = cos_slot;
+      tape.erase(tape.begin() + static_cast<std::ptrdiff_t>(j));
+      break;
+    }
+  }
+}
+
+bool arithmetic(Op op) { return op == Op::add || op == Op::sub || op == Op::mul || op == Op::div; }
+
+// The superinstruction (a op1 b) op2 d (expr.hpp: fused_first + 4 op1 + op2).
+constexpr int fused(Op op1, Op op2) {
+  return static_cast<int>(Op::fused_first) + 4 * static_cast<int>(op1) + static_cast<int>(op2);
+}
+
+// The slots an instruction reads.
+template <class F>
+void for_operands(const Instruction& ins, F&& f) {
+  f(ins.a);
+  if (!unary(ins.op)) f(ins.b);
+  if (ins.op == Op::pick_le || ins.op == Op::pick_ge) {
+    f(ins.d);
+    f(ins.e);
+  }
+}
+
+}  // namespace
+
+// The Jacobian tape: for every instruction, the derivative of its result with respect
+// to each input it depends on, d out = (d out/d a) d a + (d out/d b) d b, emitted as
+// instructions over the value slots, with constants folded, x * 0, x * 1, x + 0 and
+// 0 / x simplified, and every instruction shared with one already emitted.
+struct Differentiator {
+  Program& p;
+  std::vector<double> value;  // per id: a constant's value, or NaN-free 0 for run-time slots
+  std::vector<bool> constant;
+  std::map<std::uint64_t, int> constant_ids;
+  using Key = std::tuple<int, int, int, int, int, std::uint64_t>;
+  std::map<Key, int> known;
+  std::vector<Instruction> extra;                     // the derivatives' instructions
+  std::vector<std::map<int, int>> tangent;            // per value id: input -> id of d id/d input
+
+  Differentiator(Program& program, const std::vector<double>& constants, int ids)
+      : p(program), value(static_cast<std::size_t>(ids), 0.0),
+        constant(static_cast<std::size_t>(ids), false), tangent(static_cast<std::size_t>(ids)) {
+    for (std::size_t i = 0; i < constants.size(); ++i) {
+      const auto id = static_cast<std::size_t>(p.inputs_) + i;
+      value[id] = constants[i];
+      constant[id] = true;
+    }
+    for (const Instruction& ins : p.tape_) {
+      if (ins.op == Op::sincos) {
+        known[key(Op::sin, ins.a, ins.a, 0, 0, 0.0)] = ins.out;
+        known[key(Op::cos, ins.a, ins.a, 0, 0, 0.0)] = ins.out2;
+      } else {
+        known[key(ins.op, ins.a, ins.b, ins.d, ins.e, ins.c)] = ins.out;
+      }
+    }
+  }
+
+  static Key key(Op op, int a, int b, int d, int e, double c) {
+    return {static_cast<int>(op), a, b, d, e, std::bit_cast<std::uint64_t>(c)};
+  }
+  int fresh(double v, bool is_constant) {
+    value.push_back(v);
+    constant.push_back(is_constant);
+    return static_cast<int>(value.size()) - 1;
+  }
+  int K(double v) {
+    const auto bits = std::bit_cast<std::uint64_t>(v);
+    if (auto it = constant_ids.find(bits); it != constant_ids.end()) return it->second;
+    for (std::size_t i = 0; i < value.size(); ++i)  // a constant of the expressions
+      if (constant[i] && std::bit_cast<std::uint64_t>(value[i]) == bits)
+        return constant_ids[bits] = static_cast<int>(i);
+    return constant_ids[bits] = fresh(v, true);
+  }
+  bool is(int id, double v) const {
+    return constant[static_cast<std::size_t>(id)] && value[static_cast<std::size_t>(id)] == v;
+  }
+  bool zero(int id) const { return is(id, 0.0); }
+
+  int emit(Op op, int a, int b = -1, double c = 0.0, int d = 0, int e = 0) {
+    if (unary(op)) b = a;
+    const auto ca = constant[static_cast<std::size_t>(a)], cb = constant[static_cast<std::size_t>(b)];
+    const double va = value[static_cast<std::size_t>(a)], vb = value[static_cast<std::size_t>(b)];
+    if (op == Op::pick_le || op == Op::pick_ge) {
+      if (d == e) return d;
+      if (ca && cb) return (op == Op::pick_le ? va <= vb : va >= vb) ? d : e;
+    } else if (ca && cb) {
+      return K(apply(op, va, vb, c));
+    }
+    switch (op) {
+      case Op::add:
+        if (zero(a)) return b;
+        if (zero(b)) return a;
+        break;
+      case Op::sub:
+        if (zero(b)) return a;
+        if (zero(a)) return emit(Op::neg, b);
+        break;
+      case Op::mul:
+        if (zero(a) || zero(b)) return K(0.0);
+        if (is(a, 1.0)) return b;
+        if (is(b, 1.0)) return a;
+        if (is(a, -1.0)) return emit(Op::neg, b);
+        if (is(b, -1.0)) return emit(Op::neg, a);
+        break;
+      case Op::div:
+        if (zero(a)) return K(0.0);
+        if (is(b, 1.0)) return a;
+        break;
+      default: break;
+    }
+    const Key k = key(op, a, b, d, e, c);
+    if (auto it = known.find(k); it != known.end()) return it->second;
+    const int out = fresh(0.0, false);
+    extra.push_back(Instruction{op, a, b, c, out, -1, d, e});
+    return known[k] = out;
+  }
+
+  // partial * dx, the partial emitted only when dx is not zero.
+  template <class Partial>
+  int times(Partial&& partial, int dx) {
+    return zero(dx) ? K(0.0) : emit(Op::mul, partial(), dx);
+  }
+
+  // d out / d input k from the operands' derivatives da, db (eq.: the chain rule).
+  int derivative(const Instruction& ins, int da, int db) {
+    const int a = ins.a, b = ins.b, v = ins.out;
+    switch (ins.op) {
+      case Op::add: return emit(Op::add, da, db);
+      case Op::sub: return emit(Op::sub, da, db);
+      case Op::mul:
+        return emit(Op::add, times([&] { return b; }, da), times([&] { return a; }, db));
+      case Op::div:  // (da - v db) / b
+        return emit(Op::div, emit(Op::sub, da, times([&] { return v; }, db)), b);
+      case Op::neg: return emit(Op::neg, da);
+      case Op::square: return times([&] { return emit(Op::mul, K(2.0), a); }, da);
+      case Op::pow_const:
+        return times(
+            [&] {
+              const double e = ins.c - 1.0;
+              const int power = e == 0.0   ? K(1.0)
+                                : e == 1.0 ? a
+                                : e == 2.0 ? emit(Op::square, a)
+                                           : emit(Op::pow_const, a, -1, e);
+              return emit(Op::mul, K(ins.c), power);
+            },
+            da);
+      case Op::pow:  // b a^(b-1) da + a^b log a db (d/db defined for a > 0, else 0)
+        return emit(
+            Op::add,
+            times([&] { return emit(Op::mul, b, emit(Op::pow, a, emit(Op::sub, b, K(1.0)))); }, da),
+            times([&] { return emit(Op::mul, v, emit(Op::log_positive, a)); }, db));
+      case Op::sin: return times([&] { return emit(Op::cos, a); }, da);
+      case Op::cos: return times([&] { return emit(Op::neg, emit(Op::sin, a)); }, da);
+      case Op::tan:
+        return times([&] { return emit(Op::add, K(1.0), emit(Op::square, v)); }, da);
+      case Op::asin:
+        return emit(Op::div, da, emit(Op::sqrt, emit(Op::sub, K(1.0), emit(Op::square, a))));
+      case Op::acos:
+        return emit(Op::neg,
+                    emit(Op::div, da, emit(Op::sqrt, emit(Op::sub, K(1.0), emit(Op::square, a)))));
+      case Op::atan: return emit(Op::div, da, emit(Op::add, K(1.0), emit(Op::square, a)));
+      case Op::exp: return times([&] { return v; }, da);
+      case Op::log: return emit(Op::div, da, a);
+      case Op::sqrt: return times([&] { return emit(Op::div, K(0.5), v); }, da);
+      case Op::tanh:
+        return times([&] { return emit(Op::sub, K(1.0), emit(Op::square, v)); }, da);
+      case Op::abs: return times([&] { return emit(Op::sign, a); }, da);
+      case Op::atan2:  // atan2(y = a, x = b): (b da - a db) / (a^2 + b^2)
+        return emit(Op::div,
+                    emit(Op::sub, times([&] { return b; }, da), times([&] { return a; }, db)),
+                    emit(Op::add, emit(Op::square, a), emit(Op::square, b)));
+      case Op::min: return emit(Op::pick_le, a, b, 0.0, da, db);
+      case Op::max: return emit(Op::pick_ge, a, b, 0.0, da, db);
+      default: break;
+    }
+    throw std::logic_error("expr: no derivative for this instruction");
+  }
+
+  // Steps of a tape (slots already final): an arithmetic instruction whose only use is
+  // operand a of another arithmetic instruction moves into it as one superinstruction
+  // (slots are written once, so computing it later gives the same number). `demanded`:
+  // the slots read after the steps (the images' entries and the copies' sources).
+  static std::vector<Program::Step> steps_of(const std::vector<Instruction>& tape,
+                                      const std::vector<int>& demanded, int slots) {
+    std::vector<int> uses(static_cast<std::size_t>(slots), 0);
+    std::vector<int> producer(static_cast<std::size_t>(slots), -1);
+    for (std::size_t i = 0; i < tape.size(); ++i) {
+      for_operands(tape[i], [&](int s) { ++uses[static_cast<std::size_t>(s)]; });
+      producer[static_cast<std::size_t>(tape[i].out)] = static_cast<int>(i);
+    }
+    for (int s : demanded) ++uses[static_cast<std::size_t>(s)];
+    const auto step = [](const Instruction& ins) {
+      return Program::Step{ins.op, ins.a, ins.b, ins.out,
+                           ins.op == Op::sincos ? ins.out2 : ins.d, ins.e, ins.c};
+    };
+    std::vector<bool> absorbed(tape.size(), false), fuses(tape.size(), false);
+    std::vector<Program::Step> fused_into(tape.size());
+    for (std::size_t i = 0; i < tape.size(); ++i) {
+      const Instruction& outer = tape[i];
+      const int inner = producer[static_cast<std::size_t>(outer.a)];
+      if (!arithmetic(outer.op) || inner < 0 || outer.b == outer.a ||
+          uses[static_cast<std::size_t>(outer.a)] != 1)
+        continue;
+      const Instruction& in = tape[static_cast<std::size_t>(inner)];
+      // (one that has absorbed one stays whole: one superinstruction is two operations)
+      if (!arithmetic(in.op) || fuses[static_cast<std::size_t>(inner)]) continue;
+      absorbed[static_cast<std::size_t>(inner)] = true;
+      fuses[i] = true;
+      fused_into[i] =
+          Program::Step{static_cast<Op>(fused(in.op, outer.op)), in.a, in.b, outer.out, outer.b, 0, 0.0};
+    }
+    std::vector<Program::Step> steps;
+    for (std::size_t i = 0; i < tape.size(); ++i)
+      if (!absorbed[i]) steps.push_back(fuses[i] ? fused_into[i] : step(tape[i]));
+    steps.push_back(Program::Step{Op::end, 0, 0, 0, 0, 0, 0.0});
+    return steps;
+  }
+
+  void set(int id, int input, int d) {
+    if (!zero(d)) tangent[static_cast<std::size_t>(id)][input] = d;  // structural zeros stay out
+  }
+
+  void differentiate() {
+    for (int k = 0; k < p.inputs_; ++k) tangent[static_cast<std::size_t>(k)][k] = K(1.0);
+    for (const Instruction& ins : p.tape_) {
+      const auto& ta = tangent[static_cast<std::size_t>(ins.a)];
+      const auto& tb = tangent[static_cast<std::size_t>(ins.b)];
+      std::vector<int> inputs;
+      for (const auto& [k, d] : ta) inputs.push_back(k);
+      if (!unary(ins.op))
+        for (const auto& [k, d] : tb) inputs.push_back(k);
+      std::sort(inputs.begin(), inputs.end());
+      inputs.erase(std::unique(inputs.begin(), inputs.end()), inputs.end());
+      for (int k : inputs) {
+        const auto ia = ta.find(k), ib = tb.find(k);
+        const int da = ia != ta.end() ? ia->second : K(0.0);
+        const int db = ib != tb.end() ? ib->second : K(0.0);
+        if (ins.op == Op::sincos) {  // d sin = cos da, d cos = -sin da
+          set(ins.out, k, times([&] { return ins.out2; }, da));
+          set(ins.out2, k, times([&] { return emit(Op::neg, ins.out); }, da));
+        } else {
+          set(ins.out, k, derivative(ins, da, db));
+        }
+      }
+    }
+  }
+
+  // The final slots (expr.hpp, Program: [inputs | constants | images | the rest]) and
+  // the steps. An output or Jacobian entry that is a constant is written into its image
+  // once; the first to need an instruction's result is where the instruction writes it.
+  void lay_out(const std::vector<int>& roots) {
+    const int m = p.outputs_, n = p.inputs_;
+    // the Jacobian tape: values, then derivatives, only what an entry needs
+    std::vector<Instruction> all = p.tape_;
+    std::vector<bool> live(value.size(), false);
+    std::vector<std::pair<int, int>> demands;  // (image position, id): outputs, then J
+    for (int r = 0; r < m; ++r) demands.push_back({r, roots[static_cast<std::size_t>(r)]});
+    const std::size_t output_demands = demands.size();
+    for (int r = 0; r < m; ++r)
+      for (const auto& [k, d] : tangent[static_cast<std::size_t>(roots[static_cast<std::size_t>(r)])])
+        demands.push_back({m + r + k * m, d});
+    for (const auto& [pos, id] : demands) live[static_cast<std::size_t>(id)] = true;
+    for (auto it = extra.rbegin(); it != extra.rend(); ++it)
+      if (live[static_cast<std::size_t>(it->out)])
+        for_operands(*it, [&](int s) { live[static_cast<std::size_t>(s)] = true; });
+    for (const Instruction& ins : extra)
+      if (live[static_cast<std::size_t>(ins.out)]) all.push_back(ins);
+    fuse_sin_cos(all);
+    p.jacobian_tape_ = all;
+
+    // slots: inputs, the constants the tapes read, the images, then the rest
+    std::vector<int> slot(value.size(), -1);
+    for (int k = 0; k < n; ++k) slot[static_cast<std::size_t>(k)] = k;
+    int next = n;
+    for (const auto* tape : {&p.tape_, &p.jacobian_tape_})
+      for (const Instruction& ins : *tape)
+        for_operands(ins, [&](int s) {
+          if (constant[static_cast<std::size_t>(s)] && slot[static_cast<std::size_t>(s)] < 0)
+            slot[static_cast<std::size_t>(s)] = next++;
+        });
+    const int constants_end = next;
+    p.output_image_ = next;
+    p.jacobian_image_ = next + m;
+    next += m + m * n;
+    const int image_end = next;
+    std::vector<std::pair<int, int>> copies;  // (slot, id) resolved below
+    std::vector<double> fixed_entries(static_cast<std::size_t>(image_end - p.output_image_), 0.0);
+    std::size_t value_copies = 0;
+    for (std::size_t i = 0; i < demands.size(); ++i) {
+      const auto [pos, id] = demands[i];
+      const auto u = static_cast<std::size_t>(id);
+      if (constant[u])
+        fixed_entries[static_cast<std::size_t>(pos)] = value[u];
+      else if (u >= static_cast<std::size_t>(n) && slot[u] < 0)
+        slot[u] = p.output_image_ + pos;
+      else
+        copies.push_back({p.output_image_ + pos, id});
+      if (i + 1 == output_demands) value_copies = copies.size();
+    }
+    for (const Instruction& ins : p.jacobian_tape_) {
+      for (int out : {ins.out, ins.out2})
+        if (out >= 0 && slot[static_cast<std::size_t>(out)] < 0) slot[static_cast<std::size_t>(out)] = next++;
+    }
+    p.initial_.assign(static_cast<std::size_t>(next), 0.0);
+    for (std::size_t id = 0; id < value.size(); ++id)
+      if (constant[id] && slot[id] >= 0) p.initial_[static_cast<std::size_t>(slot[id])] = value[id];
+    std::copy(fixed_entries.begin(), fixed_entries.end(), p.initial_.begin() + p.output_image_);
+    (void)constants_end;
+
+    const auto renumber = [&](std::vector<Instruction>& tape) {
+      const auto at = [&](int id) { return slot[static_cast<std::size_t>(id)]; };
+      for (Instruction& ins : tape) {
+        ins.a = at(ins.a);
+        ins.b = at(ins.b);
+        ins.out = at(ins.out);
+        if (ins.out2 >= 0) ins.out2 = at(ins.out2);
+        if (ins.op == Op::pick_le || ins.op == Op::pick_ge) {
+          ins.d = at(ins.d);
+          ins.e = at(ins.e);
+        }
+      }
+    };
+    renumber(p.tape_);
+    renumber(p.jacobian_tape_);
+    std::vector<int> value_demanded, jacobian_demanded;
+    for (std::size_t i = 0; i < demands.size(); ++i) {
+      const auto id = static_cast<std::size_t>(demands[i].second);
+      if (constant[id]) continue;
+      jacobian_demanded.push_back(slot[id]);
+      if (i < output_demands) value_demanded.push_back(slot[id]);
+    }
+    for (std::size_t i = 0; i < copies.size(); ++i) {
+      const Program::Copy copy{copies[i].first, slot[static_cast<std::size_t>(copies[i].second)]};
+      p.jacobian_copies_.push_back(copy);
+      if (i < value_copies) p.value_copies_.push_back(copy);
+    }
+    p.value_steps_ = steps_of(p.tape_, value_demanded, next);
+    p.jacobian_steps_ = steps_of(p.jacobian_tape_, jacobian_demanded, next);
+  }
+};
+
 Program Program::compile(const std::vector<std::string>& expressions, const Symbols& symbols) {
   Program p;
   for (const auto& v : symbols.variables) {
@@ -475,10 +780,11 @@ Program Program::compile(const std::vector<std::string>& expressions, const Symb
     roots.push_back(c.expression(expressions[i], static_cast<int>(i)));
     p.uses_.push_back(c.used);
   }
-  // Number the slots: [inputs | constants | tape].
+  // Number the slots: [inputs | constants | tape] (ids; the final layout comes later).
+  std::vector<double> constants;
   auto constant_of = [&](double v) {
-    p.constants_.push_back(v);
-    return static_cast<int>(p.constants_.size()) - 1;
+    constants.push_back(v);
+    return static_cast<int>(constants.size()) - 1;
   };
   // Constants first (their count fixes where the tape starts).
   struct Fixed {
@@ -495,7 +801,7 @@ Program Program::compile(const std::vector<std::string>& expressions, const Symb
   for (std::size_t r = 0; r < roots.size(); ++r)
     if (roots[r].kind == Compiler::Ref::Kind::constant) root_const[r] = constant_of(roots[r].value);
   const int base_const = p.inputs_;
-  const int base_tape = p.inputs_ + static_cast<int>(p.constants_.size());
+  const int base_tape = p.inputs_ + static_cast<int>(constants.size());
   auto slot = [&](const Compiler::Ref& ref, int const_index) {
     switch (ref.kind) {
       case Compiler::Ref::Kind::input: return ref.index;
@@ -510,68 +816,14 @@ Program Program::compile(const std::vector<std::string>& expressions, const Symb
     ins.b = unary(t.op) ? ins.a : slot(t.b, fixed[i].b);
     p.tape_.push_back(ins);
   }
-  p.slots_ = base_tape + static_cast<int>(p.tape_.size());
-  for (std::size_t r = 0; r < roots.size(); ++r) p.roots_.push_back(slot(roots[r], root_const[r]));
-  p.fuse_sin_cos();
-  p.build_tangent_program();
-  p.build_steps();
+  std::vector<int> root_ids;
+  for (std::size_t r = 0; r < roots.size(); ++r) root_ids.push_back(slot(roots[r], root_const[r]));
+  p.outputs_ = static_cast<int>(roots.size());
+  fuse_sin_cos(p.tape_);
+  Differentiator d(p, constants, base_tape + static_cast<int>(c.tape.size()));
+  d.differentiate();
+  d.lay_out(root_ids);
   return p;
-}
-
-// sin(x) and cos(x) of the same slot (a rotation: v cos(h), v sin(h)) become one
-// sincos at the first of the two: libm computes both for the price of about one.
-void Program::fuse_sin_cos() {
-  for (std::size_t i = 0; i < tape_.size(); ++i) {
-    Instruction& first = tape_[i];
-    if (first.op != Op::sin && first.op != Op::cos) continue;
-    const Op other = first.op == Op::sin ? Op::cos : Op::sin;
-    for (std::size_t j = i + 1; j < tape_.size(); ++j) {
-      if (tape_[j].op != other || tape_[j].a != first.a) continue;
-      const int sin_slot = first.op == Op::sin ? first.out : tape_[j].out;
-      const int cos_slot = first.op == Op::sin ? tape_[j].out : first.out;
-      first.op = Op::sincos;
-      first.out = sin_slot;
-      first.out2 = cos_slot;
-      tape_.erase(tape_.begin() + static_cast<std::ptrdiff_t>(j));
-      break;
-    }
-  }
-}
-
-// Which inputs each slot depends on (sorted), and for each instruction the
-// chain-rule updates of its tangent entries: the tangents are as sparse as the
-// expressions (a slot of one input has one entry, not inputs()).
-void Program::build_tangent_program() {
-  std::vector<std::vector<int>> deps(static_cast<std::size_t>(slots_));
-  for (int i = 0; i < inputs_; ++i) deps[static_cast<std::size_t>(i)] = {i};
-  for (const Instruction& ins : tape_) {
-    const auto& da = deps[static_cast<std::size_t>(ins.a)];
-    const auto& db = deps[static_cast<std::size_t>(ins.b)];
-    auto& ds = deps[static_cast<std::size_t>(ins.out)];
-    std::set_union(da.begin(), da.end(), db.begin(), db.end(), std::back_inserter(ds));
-    if (ins.op == Op::sincos) deps[static_cast<std::size_t>(ins.out2)] = da;
-  }
-  dep_begin_.assign(1, 0);
-  for (const auto& d : deps) {
-    deps_.insert(deps_.end(), d.begin(), d.end());
-    dep_begin_.push_back(static_cast<int>(deps_.size()));
-  }
-  // Entry (slot s, input k) of the tangent array, or 0 (the zero entry).
-  const auto entry = [&](int s, int k) {
-    const auto begin = deps_.begin() + dep_begin_[static_cast<std::size_t>(s)];
-    const auto end = deps_.begin() + dep_begin_[static_cast<std::size_t>(s) + 1];
-    const auto it = std::lower_bound(begin, end, k);
-    return it != end && *it == k ? 1 + static_cast<int>(it - deps_.begin()) : 0;
-  };
-  chain_begin_.assign(1, 0);
-  for (const Instruction& ins : tape_) {
-    for (int k : deps[static_cast<std::size_t>(ins.out)])
-      chain_.push_back({entry(ins.out, k), entry(ins.a, k), unary(ins.op) ? 0 : entry(ins.b, k)});
-    if (ins.op == Op::sincos)  // d cos = pb d a: the operand's entry on the b side
-      for (int k : deps[static_cast<std::size_t>(ins.out2)])
-        chain_.push_back({entry(ins.out2, k), 0, entry(ins.a, k)});
-    chain_begin_.push_back(static_cast<int>(chain_.size()));
-  }
 }
 
 namespace {
@@ -584,154 +836,73 @@ namespace {
   cos_a = c;
 }
 
-bool arithmetic(Op op) { return op == Op::add || op == Op::sub || op == Op::mul || op == Op::div; }
-
-// The superinstruction (a op1 b) op2 d (expr.hpp: fused_first + 4 op1 + op2).
-constexpr int fused(Op op1, Op op2) {
-  return static_cast<int>(Op::fused_first) + 4 * static_cast<int>(op1) + static_cast<int>(op2);
-}
-
+// One flat jump table over every operation and superinstruction, no bound test (the
+// steps end with Op::end), operands read straight from the register file (it has at
+// least one slot, so the end step's reads are in it).
 }  // namespace
 
-// The value pass's superinstructions: an arithmetic step whose only use is operand a
-// of another arithmetic step moves into it (slots are written once, so computing it
-// later gives the same number). The Jacobian keeps every step: it needs each one's
-// partials.
-void Program::fuse_value_steps() {
-  std::vector<int> uses(static_cast<std::size_t>(slots_), 0);
-  std::vector<int> producer(static_cast<std::size_t>(slots_), -1);
-  for (std::size_t i = 0; i + 1 < steps_.size(); ++i) {
-    const Step& s = steps_[i];
-    ++uses[static_cast<std::size_t>(s.a)];
-    if (!unary(s.op)) ++uses[static_cast<std::size_t>(s.b)];
-    producer[static_cast<std::size_t>(s.out)] = static_cast<int>(i);
-  }
-  for (int r : roots_) ++uses[static_cast<std::size_t>(r)];
-  std::vector<bool> absorbed(steps_.size(), false), fuses(steps_.size(), false);
-  std::vector<Step> fused_into(steps_.size());
-  for (std::size_t i = 0; i + 1 < steps_.size(); ++i) {
-    const Step& outer = steps_[i];
-    const int inner = producer[static_cast<std::size_t>(outer.a)];
-    if (!arithmetic(outer.op) || inner < 0 || outer.b == outer.a ||
-        uses[static_cast<std::size_t>(outer.a)] != 1)
-      continue;
-    const Step& in = steps_[static_cast<std::size_t>(inner)];
-    // (a step that has absorbed one stays whole: one superinstruction is two operations)
-    if (!arithmetic(in.op) || fuses[static_cast<std::size_t>(inner)]) continue;
-    absorbed[static_cast<std::size_t>(inner)] = true;
-    fuses[i] = true;
-    fused_into[i] = Step{static_cast<Op>(fused(in.op, outer.op)), in.a, in.b, outer.out, outer.b,
-                         outer.p, 0.0};
-  }
-  for (std::size_t i = 0; i < steps_.size(); ++i)
-    if (!absorbed[i]) value_steps_.push_back(fuses[i] ? fused_into[i] : steps_[i]);
-}
-
-void Program::build_steps() {
-  for (std::size_t i = 0; i < tape_.size(); ++i) {
-    const Instruction& ins = tape_[i];
-    const int p = partials_;
-    partials_ += 2;  // d out/d a at p, d out/d b at p + 1
-    steps_.push_back(Step{ins.op, ins.a, ins.b, ins.out, std::max(ins.out2, 0), p, ins.c});
-    for (int e = chain_begin_[i]; e < chain_begin_[i + 1]; ++e) {
-      const Chain& ch = chain_[static_cast<std::size_t>(e)];
-      // every entry of a slot's tangent is an entry of an operand's (deps are a union)
-      if (ch.a != 0) terms_.push_back({ch.dst, ch.a, p, 0});
-      if (ch.b != 0) terms_.push_back({ch.dst, ch.b, p + 1, ch.a != 0 ? ch.dst : 0});
-    }
-  }
-  steps_.push_back(Step{Op::end, 0, 0, 0, 0, 0, 0.0});
-  fuse_value_steps();
-  for (std::size_t r = 0; r < roots_.size(); ++r) {
-    const auto root = static_cast<std::size_t>(roots_[r]);
-    for (int d = dep_begin_[root]; d < dep_begin_[root + 1]; ++d) {
-      const int row = static_cast<int>(r), k = deps_[static_cast<std::size_t>(d)];
-      jacobian_entries_.push_back({row, k, row + k * outputs(), 1 + d});
-    }
-  }
-}
-
-Evaluator::Evaluator(std::shared_ptr<const Program> program)
-    : program_(std::move(program)),
-      values_(static_cast<std::size_t>(std::max(program_->slots(), 1)), 0.0),
-      tangents_(program_->deps_.size() + 1, 0.0),
-      partials_(static_cast<std::size_t>(program_->partials_), 0.0) {
-  const Program& p = *program_;
-  for (int i = 0; i < p.inputs_; ++i) tangents_[1 + static_cast<std::size_t>(i)] = 1.0;  // d input / d input
-  std::copy(p.constants_.begin(), p.constants_.end(), values_.begin() + p.inputs_);
-}
-
-// One dispatch per instruction: a jump table on the op, no bound test (the tape
-// ends with Op::end), operands read straight from the slot array.
-// One flat jump table over every operation and superinstruction, no bound test (the
-// steps end with Op::end), operands read straight from the slot array (the array has
-// at least one slot, so the end step's reads are in it).
-void Evaluator::run_values() {
-  double* v = values_.data();
-  for (const Program::Step* s = program_->value_steps_.data();; ++s) {
+void Evaluator::run(const Program::Step* s, double* v) {
+  for (;; ++s) {
     const double a = v[s->a], b = v[s->b];
     double& o = v[s->out];
     switch (static_cast<int>(s->op)) {
       case static_cast<int>(Op::end): return;
-      case static_cast<int>(Op::sincos): sin_and_cos(a, o, v[s->out2]); break;
-      case fused(Op::add, Op::add): o = (a + b) + v[s->out2]; break;
-      case fused(Op::add, Op::sub): o = (a + b) - v[s->out2]; break;
-      case fused(Op::add, Op::mul): o = (a + b) * v[s->out2]; break;
-      case fused(Op::add, Op::div): o = (a + b) / v[s->out2]; break;
-      case fused(Op::sub, Op::add): o = (a - b) + v[s->out2]; break;
-      case fused(Op::sub, Op::sub): o = (a - b) - v[s->out2]; break;
-      case fused(Op::sub, Op::mul): o = (a - b) * v[s->out2]; break;
-      case fused(Op::sub, Op::div): o = (a - b) / v[s->out2]; break;
-      case fused(Op::mul, Op::add): o = (a * b) + v[s->out2]; break;
-      case fused(Op::mul, Op::sub): o = (a * b) - v[s->out2]; break;
-      case fused(Op::mul, Op::mul): o = (a * b) * v[s->out2]; break;
-      case fused(Op::mul, Op::div): o = (a * b) / v[s->out2]; break;
-      case fused(Op::div, Op::add): o = (a / b) + v[s->out2]; break;
-      case fused(Op::div, Op::sub): o = (a / b) - v[s->out2]; break;
-      case fused(Op::div, Op::mul): o = (a / b) * v[s->out2]; break;
-      case fused(Op::div, Op::div): o = (a / b) / v[s->out2]; break;
+      case static_cast<int>(Op::add): o = a + b; break;
+      case static_cast<int>(Op::sub): o = a - b; break;
+      case static_cast<int>(Op::mul): o = a * b; break;
+      case static_cast<int>(Op::div): o = a / b; break;
+      case static_cast<int>(Op::neg): o = -a; break;
+      case static_cast<int>(Op::square): o = a * a; break;
+      case static_cast<int>(Op::sincos): sin_and_cos(a, o, v[s->d]); break;
+      case static_cast<int>(Op::pick_le): o = a <= b ? v[s->d] : v[s->e]; break;
+      case static_cast<int>(Op::pick_ge): o = a >= b ? v[s->d] : v[s->e]; break;
+      case fused(Op::add, Op::add): o = (a + b) + v[s->d]; break;
+      case fused(Op::add, Op::sub): o = (a + b) - v[s->d]; break;
+      case fused(Op::add, Op::mul): o = (a + b) * v[s->d]; break;
+      case fused(Op::add, Op::div): o = (a + b) / v[s->d]; break;
+      case fused(Op::sub, Op::add): o = (a - b) + v[s->d]; break;
+      case fused(Op::sub, Op::sub): o = (a - b) - v[s->d]; break;
+      case fused(Op::sub, Op::mul): o = (a - b) * v[s->d]; break;
+      case fused(Op::sub, Op::div): o = (a - b) / v[s->d]; break;
+      case fused(Op::mul, Op::add): o = (a * b) + v[s->d]; break;
+      case fused(Op::mul, Op::sub): o = (a * b) - v[s->d]; break;
+      case fused(Op::mul, Op::mul): o = (a * b) * v[s->d]; break;
+      case fused(Op::mul, Op::div): o = (a * b) / v[s->d]; break;
+      case fused(Op::div, Op::add): o = (a / b) + v[s->d]; break;
+      case fused(Op::div, Op::sub): o = (a / b) - v[s->d]; break;
+      case fused(Op::div, Op::mul): o = (a / b) * v[s->d]; break;
+      case fused(Op::div, Op::div): o = (a / b) / v[s->d]; break;
       default: o = apply(s->op, a, b, s->c);
     }
   }
 }
 
+Evaluator::Evaluator(std::shared_ptr<const Program> program)
+    : program_(std::move(program)), values_(program_->initial_) {
+  if (values_.empty()) values_.push_back(0.0);
+}
+
 void Evaluator::values(double* out) {
-  run_values();
-  const double* v = values_.data();
-  const int* roots = program_->roots_.data();
-  const int m = program_->outputs();
-  for (int r = 0; r < m; ++r) out[r] = v[roots[r]];
+  const Program& p = *program_;
+  double* v = values_.data();
+  run(p.value_steps_.data(), v);
+  for (const Program::Copy& c : p.value_copies_) v[c.to] = v[c.from];
+  std::copy_n(v + p.output_image_, p.outputs_, out);
 }
 
 void Evaluator::jacobian(double* out, double* J, int ld) {
   const Program& p = *program_;
   double* v = values_.data();
-  double* P = partials_.data();
-  for (const Program::Step* s = p.steps_.data(); s->op != Op::end; ++s) {
-    const Local l = differentiate(s->op, v[s->a], v[s->b], s->c);
-    v[s->out] = l.v;
-    if (s->op == Op::sincos) v[s->out2] = l.pa;  // cos a
-    P[s->p] = l.pa;
-    P[s->p + 1] = l.pb;
-  }
-  // the chain rule, d s = pa d a + pb d b, on the entries each slot has (T[0] = 0)
-  double* T = tangents_.data();
-  const Program::Term* t = p.terms_.data();
-  for (const Program::Term* end = t + p.terms_.size(); t < end; ++t)
-    T[t->dst] = P[t->partial] * T[t->src] + T[t->acc];
-  const int m = p.outputs(), n = p.inputs_;
-  if (ld == m)  // zero J at once (one contiguous block), then write each output's entries
-    std::fill_n(J, static_cast<std::ptrdiff_t>(m) * n, 0.0);
+  run(p.jacobian_steps_.data(), v);
+  for (const Program::Copy& c : p.jacobian_copies_) v[c.to] = v[c.from];
+  const int m = p.outputs_, n = p.inputs_;
+  std::copy_n(v + p.output_image_, m, out);
+  const double* image = v + p.jacobian_image_;
+  if (ld == m)  // J is the image
+    std::copy_n(image, static_cast<std::ptrdiff_t>(m) * n, J);
   else
-    for (int k = 0; k < n; ++k) std::fill_n(J + static_cast<std::ptrdiff_t>(k) * ld, m, 0.0);
-  const int* roots = p.roots_.data();
-  for (int r = 0; r < m; ++r) out[r] = v[roots[r]];
-  const Program::JacobianEntry* j = p.jacobian_entries_.data();
-  const Program::JacobianEntry* end = j + p.jacobian_entries_.size();
-  if (ld == m)  // J's entries at their offsets in the contiguous m x n block
-    for (; j < end; ++j) J[j->dense] = T[j->t];
-  else
-    for (; j < end; ++j) J[j->r + static_cast<std::ptrdiff_t>(j->k) * ld] = T[j->t];
+    for (int k = 0; k < n; ++k)
+      std::copy_n(image + static_cast<std::ptrdiff_t>(k) * m, m, J + static_cast<std::ptrdiff_t>(k) * ld);
 }
 
 }  // namespace aidrive::expr

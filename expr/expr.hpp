@@ -62,10 +62,13 @@ struct Instruction {
   enum class Op : unsigned char {
     add, sub, mul, div, neg, square, pow_const, pow, sin, cos, tan, asin, acos, atan,
     exp, log, sqrt, tanh, abs, atan2, min, max, sincos,
-    end,  ///< the evaluator's sentinel after the last instruction (never on tape_)
-    // Superinstructions of the value pass (never on tape_): (a op1 b) op2 d for op1, op2
-    // in add, sub, mul, div, the inner result used by nothing else (e.g. (eta - mu) / tau,
-    // a * x + b): fused_first + 4 op1 + op2, each of add, sub, mul, div numbered 0..3.
+    // Only in derivatives: sign(a) (d|a|), log(a) for a > 0 else 0 (d a^b / db), and
+    // a <= b ? d : e, a >= b ? d : e (d min, d max).
+    sign, log_positive, pick_le, pick_ge,
+    end,  ///< the evaluator's sentinel after the last step (never on a tape)
+    // Superinstructions (never on a tape): (a op1 b) op2 d for op1, op2 in add, sub,
+    // mul, div, the inner result used by nothing else (e.g. (eta - mu) / tau, a * x + b):
+    // fused_first + 4 op1 + op2, each of add, sub, mul, div numbered 0..3.
     fused_first
   };
   Op op;
@@ -73,10 +76,16 @@ struct Instruction {
   double c = 0.0;  ///< the exponent of pow_const
   int out = 0;     ///< the slot written (sincos: its sin)
   int out2 = -1;   ///< sincos only: the slot of its cos
+  int d = 0, e = 0;  ///< pick_le, pick_ge: the slots chosen between
 };
 
-/// Compiled expressions. The slot vector is [flat inputs | constants | one slot
-/// per instruction]; output r is the value of slot root(r).
+/// Compiled expressions: a value tape, and a Jacobian tape that is the value tape
+/// followed by the derivatives' own instructions. The derivatives are exact: each
+/// Jacobian entry is the expression the chain rule gives (forward mode, symbolically
+/// at compile time), with constants folded (d (eta - mu) / tau / d mu is -1/tau, no
+/// instruction), subexpressions shared with the values (d (v cos h) / d v is the cos
+/// already on the tape), and sin and cos of one operand one sincos (the cos that
+/// d sin(h) needs comes with the sin).
 class Program {
  public:
   /// Parses and compiles; throws ParseError. Every variable's size must be
@@ -88,9 +97,11 @@ class Program {
                                               const Symbols& symbols);
 
   int inputs() const { return inputs_; }    ///< length of the flat input vector
-  int outputs() const { return static_cast<int>(roots_.size()); }
-  int slots() const { return slots_; }
+  int outputs() const { return outputs_; }
+  int slots() const { return static_cast<int>(initial_.size()); }
+  /// Instructions of the values (after sin/cos fusion) and of values with the Jacobian.
   int tape_size() const { return static_cast<int>(tape_.size()); }
+  int jacobian_tape_size() const { return static_cast<int>(jacobian_tape_.size()); }
   /// Offset of variable v in the flat input vector.
   int offset(int v) const { return offsets_.at(static_cast<std::size_t>(v)); }
   /// Does output r use variable v at all (structurally)?
@@ -99,54 +110,33 @@ class Program {
  private:
   friend class Evaluator;
   friend struct Compiler;
-  void fuse_sin_cos();
-  int inputs_ = 0, slots_ = 0;
+  friend struct Differentiator;
+  int inputs_ = 0, outputs_ = 0;
   std::vector<int> offsets_;
-  std::vector<double> constants_;  ///< slots inputs_ .. inputs_ + constants_.size() - 1
-  std::vector<Instruction> tape_;
-  std::vector<int> roots_;
+  std::vector<Instruction> tape_, jacobian_tape_;
   std::vector<std::vector<bool>> uses_;  ///< [output][variable]
-  // Sparse forward mode: slot s depends on the inputs deps_[dep_begin_[s] .. dep_begin_[s+1]),
-  // and its tangent d slot / d those inputs sits at the same positions + 1 of the
-  // evaluator's tangent array (position 0 holds a constant 0). Instruction i updates
-  // the entries chain_[chain_begin_[i] .. chain_begin_[i+1]): T[dst] = pa T[a] + pb T[b],
-  // with a or b the zero entry where the operand does not depend on that input.
-  struct Chain {
-    int dst, a, b;
-  };
-  void build_tangent_program();
-  std::vector<int> dep_begin_, deps_;
-  std::vector<int> chain_begin_;
-  std::vector<Chain> chain_;
 
-  // What the evaluator runs, built last from the above (build_steps). One Step per
-  // instruction and a final Op::end, so the loop tests no bound. For the Jacobian,
-  // a step also stores its local partials (d out/d a, d out/d b; sincos: d sin, d cos)
-  // in the evaluator's partials array from position `p`, and one flat pass over
-  // terms_ then applies the chain rule: each entry is T[dst] = P[partial] T[src]
-  // + T[acc], acc the zero entry for the first term of a sum and dst for the second.
+  // What the evaluator runs. The register file is [inputs | constants | outputs' image
+  // (outputs()) | the Jacobian's image (outputs() x inputs(), column-major) | the rest].
+  // An instruction whose result is an output or a Jacobian entry writes it in its image
+  // (the entries that are constants are there from the start, the structural zeros stay
+  // 0), so a call ends with a copy of each image; `copies` are the entries that another
+  // already holds (an input, a value used twice). Each list of steps ends with Op::end,
+  // so the loop tests no bound.
   struct Step {
     Instruction::Op op;
-    int a, b, out;  ///< operand and result slots
-    int out2;       ///< sincos: the slot of its cos; a superinstruction: its d; else 0
-    int p;                ///< its first partial
-    double c;             ///< pow_const's exponent
+    int a, b, out;
+    int d;     ///< sincos: the slot of its cos; a superinstruction: its third operand; pick: a <= b's
+    int e;     ///< pick: the other choice
+    double c;  ///< pow_const's exponent
   };
-  struct Term {
-    int dst, src, partial, acc;
+  struct Copy {
+    int to, from;
   };
-  // J entry (r, k) (at `dense` = r + k outputs() when J's leading dimension is
-  // outputs()) = tangent entry `t`: the Jacobian's structurally nonzero entries.
-  struct JacobianEntry {
-    int r, k, dense, t;
-  };
-  void build_steps();
-  void fuse_value_steps();
-  std::vector<Step> steps_;
-  std::vector<Step> value_steps_;  ///< steps_ with superinstructions, for values()
-  std::vector<Term> terms_;
-  std::vector<JacobianEntry> jacobian_entries_;
-  int partials_ = 0;
+  std::vector<double> initial_;  ///< the register file before the first call
+  int output_image_ = 0, jacobian_image_ = 0;
+  std::vector<Step> value_steps_, jacobian_steps_;
+  std::vector<Copy> value_copies_, jacobian_copies_;
 };
 
 /// Evaluates a Program. Sized once: evaluation does not allocate.
@@ -163,11 +153,9 @@ class Evaluator {
   void jacobian(double* out, double* J, int ld);
 
  private:
-  void run_values();
+  static void run(const Program::Step* steps, double* v);
   std::shared_ptr<const Program> program_;
-  std::vector<double> values_;    ///< every slot
-  std::vector<double> tangents_;  ///< [0, then each slot's d slot / d its inputs] (sparse)
-  std::vector<double> partials_;  ///< every step's local partial derivatives
+  std::vector<double> values_;  ///< the register file (Program: inputs, constants, images, rest)
 };
 
 }  // namespace aidrive::expr
