@@ -436,6 +436,8 @@ bool arithmetic(Op op) { return op == Op::add || op == Op::sub || op == Op::mul 
 constexpr int fused(Op op1, Op op2) {
   return static_cast<int>(Op::fused_first) + 4 * static_cast<int>(op1) + static_cast<int>(op2);
 }
+// and -(a op1 b), after the 16 of those
+constexpr int fused_neg(Op op1) { return fused(Op::add, Op::add) + 16 + static_cast<int>(op1); }
 
 // The slots an instruction reads.
 template <class F>
@@ -461,6 +463,7 @@ struct Differentiator {
   std::map<std::uint64_t, int> constant_ids;
   using Key = std::tuple<int, int, int, int, int, std::uint64_t>;
   std::map<Key, int> known;
+  std::map<int, int> negation;  // id of -x -> id of x
   std::vector<Instruction> extra;                     // the derivatives' instructions
   std::vector<std::map<int, int>> tangent;            // per value id: input -> id of d id/d input
 
@@ -478,6 +481,7 @@ struct Differentiator {
         known[key(Op::cos, ins.a, ins.a, 0, 0, 0.0)] = ins.out2;
       } else {
         known[key(ins.op, ins.a, ins.b, ins.d, ins.e, ins.c)] = ins.out;
+        if (ins.op == Op::neg) negation[ins.out] = ins.a;
       }
     }
   }
@@ -528,10 +532,17 @@ struct Differentiator {
         if (is(b, 1.0)) return a;
         if (is(a, -1.0)) return emit(Op::neg, b);
         if (is(b, -1.0)) return emit(Op::neg, a);
+        // (-x) y = -(x y) exactly: the negation moves out, where it fuses with the product
+        if (auto n = negation.find(a); n != negation.end()) return emit(Op::neg, emit(Op::mul, n->second, b));
+        if (auto n = negation.find(b); n != negation.end()) return emit(Op::neg, emit(Op::mul, a, n->second));
         break;
       case Op::div:
         if (zero(a)) return K(0.0);
         if (is(b, 1.0)) return a;
+        if (auto n = negation.find(a); n != negation.end()) return emit(Op::neg, emit(Op::div, n->second, b));
+        break;
+      case Op::neg:
+        if (auto n = negation.find(a); n != negation.end()) return n->second;  // -(-x) = x
         break;
       default: break;
     }
@@ -539,6 +550,7 @@ struct Differentiator {
     if (auto it = known.find(k); it != known.end()) return it->second;
     const int out = fresh(0.0, false);
     extra.push_back(Instruction{op, a, b, c, out, -1, d, e});
+    if (op == Op::neg) negation[out] = a;
     return known[k] = out;
   }
 
@@ -625,7 +637,8 @@ struct Differentiator {
     for (std::size_t i = 0; i < tape.size(); ++i) {
       const Instruction& outer = tape[i];
       const int inner = producer[static_cast<std::size_t>(outer.a)];
-      if (!arithmetic(outer.op) || inner < 0 || outer.b == outer.a ||
+      const bool negation = outer.op == Op::neg;
+      if (!(arithmetic(outer.op) || negation) || inner < 0 || (!negation && outer.b == outer.a) ||
           uses[static_cast<std::size_t>(outer.a)] != 1)
         continue;
       const Instruction& in = tape[static_cast<std::size_t>(inner)];
@@ -633,8 +646,9 @@ struct Differentiator {
       if (!arithmetic(in.op) || fuses[static_cast<std::size_t>(inner)]) continue;
       absorbed[static_cast<std::size_t>(inner)] = true;
       fuses[i] = true;
-      fused_into[i] =
-          Program::Step{static_cast<Op>(fused(in.op, outer.op)), in.a, in.b, outer.out, outer.b, 0, 0.0};
+      fused_into[i] = Program::Step{
+          static_cast<Op>(negation ? fused_neg(in.op) : fused(in.op, outer.op)), in.a, in.b,
+          outer.out, negation ? 0 : outer.b, 0, 0.0};
     }
     std::vector<Program::Step> steps;
     for (std::size_t i = 0; i < tape.size(); ++i)
@@ -828,14 +842,6 @@ Program Program::compile(const std::vector<std::string>& expressions, const Symb
 
 namespace {
 
-// Its own function: there the compiler makes the two one sincos call, which it does
-// not next to the switch's other sin and cos cases.
-[[gnu::noinline]] void sin_and_cos(double a, double& sin_a, double& cos_a) {
-  const double s = std::sin(a), c = std::cos(a);
-  sin_a = s;
-  cos_a = c;
-}
-
 // One flat jump table over every operation and superinstruction, no bound test (the
 // steps end with Op::end), operands read straight from the register file (it has at
 // least one slot, so the end step's reads are in it).
@@ -853,9 +859,33 @@ void Evaluator::run(const Program::Step* s, double* v) {
       case static_cast<int>(Op::div): o = a / b; break;
       case static_cast<int>(Op::neg): o = -a; break;
       case static_cast<int>(Op::square): o = a * a; break;
-      case static_cast<int>(Op::sincos): sin_and_cos(a, o, v[s->d]); break;
+      case static_cast<int>(Op::pow_const): o = std::pow(a, s->c); break;
+      case static_cast<int>(Op::pow): o = std::pow(a, b); break;
+      case static_cast<int>(Op::sin): o = std::sin(a); break;
+      case static_cast<int>(Op::cos): o = std::cos(a); break;
+      case static_cast<int>(Op::tan): o = std::tan(a); break;
+      case static_cast<int>(Op::asin): o = std::asin(a); break;
+      case static_cast<int>(Op::acos): o = std::acos(a); break;
+      case static_cast<int>(Op::atan): o = std::atan(a); break;
+      case static_cast<int>(Op::exp): o = std::exp(a); break;
+      case static_cast<int>(Op::log): o = std::log(a); break;
+      case static_cast<int>(Op::sqrt): o = std::sqrt(a); break;
+      case static_cast<int>(Op::tanh): o = std::tanh(a); break;
+      case static_cast<int>(Op::abs): o = std::abs(a); break;
+      case static_cast<int>(Op::atan2): o = std::atan2(a, b); break;
+      case static_cast<int>(Op::min): o = a <= b ? a : b; break;
+      case static_cast<int>(Op::max): o = a >= b ? a : b; break;
+      // glibc's sincos (as the compiler makes of a sin and a cos of one operand), into
+      // both slots at once
+      case static_cast<int>(Op::sincos): ::sincos(a, &o, &v[s->d]); break;
+      case static_cast<int>(Op::sign): o = a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); break;
+      case static_cast<int>(Op::log_positive): o = a > 0 ? std::log(a) : 0.0; break;
       case static_cast<int>(Op::pick_le): o = a <= b ? v[s->d] : v[s->e]; break;
       case static_cast<int>(Op::pick_ge): o = a >= b ? v[s->d] : v[s->e]; break;
+      case fused_neg(Op::add): o = -(a + b); break;
+      case fused_neg(Op::sub): o = -(a - b); break;
+      case fused_neg(Op::mul): o = -(a * b); break;
+      case fused_neg(Op::div): o = -(a / b); break;
       case fused(Op::add, Op::add): o = (a + b) + v[s->d]; break;
       case fused(Op::add, Op::sub): o = (a + b) - v[s->d]; break;
       case fused(Op::add, Op::mul): o = (a + b) * v[s->d]; break;
@@ -872,7 +902,7 @@ void Evaluator::run(const Program::Step* s, double* v) {
       case fused(Op::div, Op::sub): o = (a / b) - v[s->d]; break;
       case fused(Op::div, Op::mul): o = (a / b) * v[s->d]; break;
       case fused(Op::div, Op::div): o = (a / b) / v[s->d]; break;
-      default: o = apply(s->op, a, b, s->c);
+      default: __builtin_unreachable();  // every op is a case: no bound test
     }
   }
 }

@@ -68,7 +68,8 @@ struct Instruction {
     end,  ///< the evaluator's sentinel after the last step (never on a tape)
     // Superinstructions (never on a tape): (a op1 b) op2 d for op1, op2 in add, sub,
     // mul, div, the inner result used by nothing else (e.g. (eta - mu) / tau, a * x + b):
-    // fused_first + 4 op1 + op2, each of add, sub, mul, div numbered 0..3.
+    // fused_first + 4 op1 + op2, each of add, sub, mul, div numbered 0..3; then
+    // -(a op1 b) for the four (the chain rule's -sin(h) v): fused_first + 16 + op1.
     fused_first
   };
   Op op;
