@@ -842,69 +842,174 @@ Program Program::compile(const std::vector<std::string>& expressions, const Symb
 
 namespace {
 
-// One flat jump table over every operation and superinstruction, no bound test (the
-// steps end with Op::end), operands read straight from the register file (it has at
-// least one slot, so the end step's reads are in it).
+// Direct threading: each step ends by jumping straight to the next step's code
+// through one table over every operation and superinstruction (labels as values, a
+// GNU extension that GCC and Clang have: one indirect jump per step, each at its own
+// place, which the processor predicts better than one shared switch), no bound test
+// (the steps end with Op::end), operands read straight from the register file.
 }  // namespace
 
 void Evaluator::run(const Program::Step* s, double* v) {
-  for (;; ++s) {
-    const double a = v[s->a], b = v[s->b];
-    double& o = v[s->out];
-    switch (static_cast<int>(s->op)) {
-      case static_cast<int>(Op::end): return;
-      case static_cast<int>(Op::add): o = a + b; break;
-      case static_cast<int>(Op::sub): o = a - b; break;
-      case static_cast<int>(Op::mul): o = a * b; break;
-      case static_cast<int>(Op::div): o = a / b; break;
-      case static_cast<int>(Op::neg): o = -a; break;
-      case static_cast<int>(Op::square): o = a * a; break;
-      case static_cast<int>(Op::pow_const): o = std::pow(a, s->c); break;
-      case static_cast<int>(Op::pow): o = std::pow(a, b); break;
-      case static_cast<int>(Op::sin): o = std::sin(a); break;
-      case static_cast<int>(Op::cos): o = std::cos(a); break;
-      case static_cast<int>(Op::tan): o = std::tan(a); break;
-      case static_cast<int>(Op::asin): o = std::asin(a); break;
-      case static_cast<int>(Op::acos): o = std::acos(a); break;
-      case static_cast<int>(Op::atan): o = std::atan(a); break;
-      case static_cast<int>(Op::exp): o = std::exp(a); break;
-      case static_cast<int>(Op::log): o = std::log(a); break;
-      case static_cast<int>(Op::sqrt): o = std::sqrt(a); break;
-      case static_cast<int>(Op::tanh): o = std::tanh(a); break;
-      case static_cast<int>(Op::abs): o = std::abs(a); break;
-      case static_cast<int>(Op::atan2): o = std::atan2(a, b); break;
-      case static_cast<int>(Op::min): o = a <= b ? a : b; break;
-      case static_cast<int>(Op::max): o = a >= b ? a : b; break;
-      // glibc's sincos (as the compiler makes of a sin and a cos of one operand), into
-      // both slots at once
-      case static_cast<int>(Op::sincos): ::sincos(a, &o, &v[s->d]); break;
-      case static_cast<int>(Op::sign): o = a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); break;
-      case static_cast<int>(Op::log_positive): o = a > 0 ? std::log(a) : 0.0; break;
-      case static_cast<int>(Op::pick_le): o = a <= b ? v[s->d] : v[s->e]; break;
-      case static_cast<int>(Op::pick_ge): o = a >= b ? v[s->d] : v[s->e]; break;
-      case fused_neg(Op::add): o = -(a + b); break;
-      case fused_neg(Op::sub): o = -(a - b); break;
-      case fused_neg(Op::mul): o = -(a * b); break;
-      case fused_neg(Op::div): o = -(a / b); break;
-      case fused(Op::add, Op::add): o = (a + b) + v[s->d]; break;
-      case fused(Op::add, Op::sub): o = (a + b) - v[s->d]; break;
-      case fused(Op::add, Op::mul): o = (a + b) * v[s->d]; break;
-      case fused(Op::add, Op::div): o = (a + b) / v[s->d]; break;
-      case fused(Op::sub, Op::add): o = (a - b) + v[s->d]; break;
-      case fused(Op::sub, Op::sub): o = (a - b) - v[s->d]; break;
-      case fused(Op::sub, Op::mul): o = (a - b) * v[s->d]; break;
-      case fused(Op::sub, Op::div): o = (a - b) / v[s->d]; break;
-      case fused(Op::mul, Op::add): o = (a * b) + v[s->d]; break;
-      case fused(Op::mul, Op::sub): o = (a * b) - v[s->d]; break;
-      case fused(Op::mul, Op::mul): o = (a * b) * v[s->d]; break;
-      case fused(Op::mul, Op::div): o = (a * b) / v[s->d]; break;
-      case fused(Op::div, Op::add): o = (a / b) + v[s->d]; break;
-      case fused(Op::div, Op::sub): o = (a / b) - v[s->d]; break;
-      case fused(Op::div, Op::mul): o = (a / b) * v[s->d]; break;
-      case fused(Op::div, Op::div): o = (a / b) / v[s->d]; break;
-      default: __builtin_unreachable();  // every op is a case: no bound test
-    }
-  }
+  static const void* const table[] = {
+      &&op_add, &&op_sub, &&op_mul, &&op_div, &&op_neg,
+      &&op_square, &&op_pow_const, &&op_pow, &&op_sin, &&op_cos,
+      &&op_tan, &&op_asin, &&op_acos, &&op_atan, &&op_exp,
+      &&op_log, &&op_sqrt, &&op_tanh, &&op_abs, &&op_atan2,
+      &&op_min, &&op_max, &&op_sincos, &&op_sign, &&op_log_positive,
+      &&op_pick_le, &&op_pick_ge, &&op_end, &&fused_add_add, &&fused_add_sub,
+      &&fused_add_mul, &&fused_add_div, &&fused_sub_add, &&fused_sub_sub, &&fused_sub_mul,
+      &&fused_sub_div, &&fused_mul_add, &&fused_mul_sub, &&fused_mul_mul, &&fused_mul_div,
+      &&fused_div_add, &&fused_div_sub, &&fused_div_mul, &&fused_div_div, &&negated_add,
+      &&negated_sub, &&negated_mul, &&negated_div,
+  };
+  static_assert(std::size(table) == fused_neg(Op::div) + 1, "one label per operation, in order");
+  static_assert(static_cast<int>(Op::fused_first) == static_cast<int>(Op::end) + 1);
+#define AIDRIVE_EXPR_NEXT goto* table[static_cast<int>((++s)->op)]
+  goto* table[static_cast<int>(s->op)];
+op_add:
+  v[s->out] = v[s->a] + v[s->b];
+  AIDRIVE_EXPR_NEXT;
+op_sub:
+  v[s->out] = v[s->a] - v[s->b];
+  AIDRIVE_EXPR_NEXT;
+op_mul:
+  v[s->out] = v[s->a] * v[s->b];
+  AIDRIVE_EXPR_NEXT;
+op_div:
+  v[s->out] = v[s->a] / v[s->b];
+  AIDRIVE_EXPR_NEXT;
+op_neg:
+  v[s->out] = -v[s->a];
+  AIDRIVE_EXPR_NEXT;
+op_square:
+  v[s->out] = v[s->a] * v[s->a];
+  AIDRIVE_EXPR_NEXT;
+op_pow_const:
+  v[s->out] = std::pow(v[s->a], s->c);
+  AIDRIVE_EXPR_NEXT;
+op_pow:
+  v[s->out] = std::pow(v[s->a], v[s->b]);
+  AIDRIVE_EXPR_NEXT;
+op_sin:
+  v[s->out] = std::sin(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_cos:
+  v[s->out] = std::cos(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_tan:
+  v[s->out] = std::tan(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_asin:
+  v[s->out] = std::asin(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_acos:
+  v[s->out] = std::acos(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_atan:
+  v[s->out] = std::atan(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_exp:
+  v[s->out] = std::exp(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_log:
+  v[s->out] = std::log(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_sqrt:
+  v[s->out] = std::sqrt(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_tanh:
+  v[s->out] = std::tanh(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_abs:
+  v[s->out] = std::abs(v[s->a]);
+  AIDRIVE_EXPR_NEXT;
+op_atan2:
+  v[s->out] = std::atan2(v[s->a], v[s->b]);
+  AIDRIVE_EXPR_NEXT;
+op_min:
+  v[s->out] = v[s->a] <= v[s->b] ? v[s->a] : v[s->b];
+  AIDRIVE_EXPR_NEXT;
+op_max:
+  v[s->out] = v[s->a] >= v[s->b] ? v[s->a] : v[s->b];
+  AIDRIVE_EXPR_NEXT;
+op_sincos:
+  ::sincos(v[s->a], &v[s->out], &v[s->d]);  // glibc: both slots at once
+  AIDRIVE_EXPR_NEXT;
+op_sign:
+  v[s->out] = v[s->a] > 0 ? 1.0 : (v[s->a] < 0 ? -1.0 : 0.0);
+  AIDRIVE_EXPR_NEXT;
+op_log_positive:
+  v[s->out] = v[s->a] > 0 ? std::log(v[s->a]) : 0.0;
+  AIDRIVE_EXPR_NEXT;
+op_pick_le:
+  v[s->out] = v[s->a] <= v[s->b] ? v[s->d] : v[s->e];
+  AIDRIVE_EXPR_NEXT;
+op_pick_ge:
+  v[s->out] = v[s->a] >= v[s->b] ? v[s->d] : v[s->e];
+  AIDRIVE_EXPR_NEXT;
+op_end:
+  return;
+fused_add_add:
+  v[s->out] = (v[s->a] + v[s->b]) + v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_add_sub:
+  v[s->out] = (v[s->a] + v[s->b]) - v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_add_mul:
+  v[s->out] = (v[s->a] + v[s->b]) * v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_add_div:
+  v[s->out] = (v[s->a] + v[s->b]) / v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_sub_add:
+  v[s->out] = (v[s->a] - v[s->b]) + v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_sub_sub:
+  v[s->out] = (v[s->a] - v[s->b]) - v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_sub_mul:
+  v[s->out] = (v[s->a] - v[s->b]) * v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_sub_div:
+  v[s->out] = (v[s->a] - v[s->b]) / v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_mul_add:
+  v[s->out] = (v[s->a] * v[s->b]) + v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_mul_sub:
+  v[s->out] = (v[s->a] * v[s->b]) - v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_mul_mul:
+  v[s->out] = (v[s->a] * v[s->b]) * v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_mul_div:
+  v[s->out] = (v[s->a] * v[s->b]) / v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_div_add:
+  v[s->out] = (v[s->a] / v[s->b]) + v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_div_sub:
+  v[s->out] = (v[s->a] / v[s->b]) - v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_div_mul:
+  v[s->out] = (v[s->a] / v[s->b]) * v[s->d];
+  AIDRIVE_EXPR_NEXT;
+fused_div_div:
+  v[s->out] = (v[s->a] / v[s->b]) / v[s->d];
+  AIDRIVE_EXPR_NEXT;
+negated_add:
+  v[s->out] = -(v[s->a] + v[s->b]);
+  AIDRIVE_EXPR_NEXT;
+negated_sub:
+  v[s->out] = -(v[s->a] - v[s->b]);
+  AIDRIVE_EXPR_NEXT;
+negated_mul:
+  v[s->out] = -(v[s->a] * v[s->b]);
+  AIDRIVE_EXPR_NEXT;
+negated_div:
+  v[s->out] = -(v[s->a] / v[s->b]);
+  AIDRIVE_EXPR_NEXT;
+#undef AIDRIVE_EXPR_NEXT
 }
 
 Evaluator::Evaluator(std::shared_ptr<const Program> program)
