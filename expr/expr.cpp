@@ -686,21 +686,21 @@ struct Differentiator {
     }
   }
 
-  // The final slots (expr.hpp, Program: [inputs | constants | images | the rest]) and
-  // the steps. An output or Jacobian entry that is a constant is written into its image
-  // once; the first to need an instruction's result is where the instruction writes it.
+  // The final slots (expr.hpp, Program: [inputs | constants | the Jacobian's constant
+  // image | the rest]) and the steps.
   void lay_out(const std::vector<int>& roots) {
     const int m = p.outputs_, n = p.inputs_;
     // the Jacobian tape: values, then derivatives, only what an entry needs
     std::vector<Instruction> all = p.tape_;
     std::vector<bool> live(value.size(), false);
-    std::vector<std::pair<int, int>> demands;  // (image position, id): outputs, then J
-    for (int r = 0; r < m; ++r) demands.push_back({r, roots[static_cast<std::size_t>(r)]});
-    const std::size_t output_demands = demands.size();
+    struct Entry {
+      int r, k, id;
+    };
+    std::vector<Entry> entries;  // the Jacobian's structurally nonzero entries
     for (int r = 0; r < m; ++r)
       for (const auto& [k, d] : tangent[static_cast<std::size_t>(roots[static_cast<std::size_t>(r)])])
-        demands.push_back({m + r + k * m, d});
-    for (const auto& [pos, id] : demands) live[static_cast<std::size_t>(id)] = true;
+        entries.push_back({r, k, d});
+    for (const Entry& e : entries) live[static_cast<std::size_t>(e.id)] = true;
     for (auto it = extra.rbegin(); it != extra.rend(); ++it)
       if (live[static_cast<std::size_t>(it->out)])
         for_operands(*it, [&](int s) { live[static_cast<std::size_t>(s)] = true; });
@@ -709,44 +709,33 @@ struct Differentiator {
     fuse_sin_cos(all);
     p.jacobian_tape_ = all;
 
-    // slots: inputs, the constants the tapes read, the images, then the rest
+    // slots: inputs, the constants the tapes and the outputs read, the image, the rest
     std::vector<int> slot(value.size(), -1);
     for (int k = 0; k < n; ++k) slot[static_cast<std::size_t>(k)] = k;
     int next = n;
+    const auto place_constant = [&](int s) {
+      if (constant[static_cast<std::size_t>(s)] && slot[static_cast<std::size_t>(s)] < 0)
+        slot[static_cast<std::size_t>(s)] = next++;
+    };
     for (const auto* tape : {&p.tape_, &p.jacobian_tape_})
-      for (const Instruction& ins : *tape)
-        for_operands(ins, [&](int s) {
-          if (constant[static_cast<std::size_t>(s)] && slot[static_cast<std::size_t>(s)] < 0)
-            slot[static_cast<std::size_t>(s)] = next++;
-        });
-    const int constants_end = next;
-    p.output_image_ = next;
-    p.jacobian_image_ = next + m;
-    next += m + m * n;
-    const int image_end = next;
-    std::vector<std::pair<int, int>> copies;  // (slot, id) resolved below
-    std::vector<double> fixed_entries(static_cast<std::size_t>(image_end - p.output_image_), 0.0);
-    std::size_t value_copies = 0;
-    for (std::size_t i = 0; i < demands.size(); ++i) {
-      const auto [pos, id] = demands[i];
-      const auto u = static_cast<std::size_t>(id);
-      if (constant[u])
-        fixed_entries[static_cast<std::size_t>(pos)] = value[u];
-      else if (u >= static_cast<std::size_t>(n) && slot[u] < 0)
-        slot[u] = p.output_image_ + pos;
-      else
-        copies.push_back({p.output_image_ + pos, id});
-      if (i + 1 == output_demands) value_copies = copies.size();
-    }
-    for (const Instruction& ins : p.jacobian_tape_) {
+      for (const Instruction& ins : *tape) for_operands(ins, place_constant);
+    for (int root : roots) place_constant(root);
+    p.jacobian_image_ = next;
+    next += m * n;
+    for (const Instruction& ins : p.jacobian_tape_)
       for (int out : {ins.out, ins.out2})
         if (out >= 0 && slot[static_cast<std::size_t>(out)] < 0) slot[static_cast<std::size_t>(out)] = next++;
-    }
     p.initial_.assign(static_cast<std::size_t>(next), 0.0);
     for (std::size_t id = 0; id < value.size(); ++id)
       if (constant[id] && slot[id] >= 0) p.initial_[static_cast<std::size_t>(slot[id])] = value[id];
-    std::copy(fixed_entries.begin(), fixed_entries.end(), p.initial_.begin() + p.output_image_);
-    (void)constants_end;
+    for (const Entry& e : entries) {
+      const auto id = static_cast<std::size_t>(e.id);
+      if (constant[id])  // in the image from the start (the structural zeros stay 0)
+        p.initial_[static_cast<std::size_t>(p.jacobian_image_ + e.r + e.k * m)] = value[id];
+      else
+        p.jacobian_entries_.push_back({e.r, e.k, e.r + e.k * m, slot[id]});
+    }
+    for (int root : roots) p.output_slots_.push_back(slot[static_cast<std::size_t>(root)]);
 
     const auto renumber = [&](std::vector<Instruction>& tape) {
       const auto at = [&](int id) { return slot[static_cast<std::size_t>(id)]; };
@@ -763,18 +752,8 @@ struct Differentiator {
     };
     renumber(p.tape_);
     renumber(p.jacobian_tape_);
-    std::vector<int> value_demanded, jacobian_demanded;
-    for (std::size_t i = 0; i < demands.size(); ++i) {
-      const auto id = static_cast<std::size_t>(demands[i].second);
-      if (constant[id]) continue;
-      jacobian_demanded.push_back(slot[id]);
-      if (i < output_demands) value_demanded.push_back(slot[id]);
-    }
-    for (std::size_t i = 0; i < copies.size(); ++i) {
-      const Program::Copy copy{copies[i].first, slot[static_cast<std::size_t>(copies[i].second)]};
-      p.jacobian_copies_.push_back(copy);
-      if (i < value_copies) p.value_copies_.push_back(copy);
-    }
+    std::vector<int> value_demanded = p.output_slots_, jacobian_demanded = p.output_slots_;
+    for (const auto& e : p.jacobian_entries_) jacobian_demanded.push_back(e.slot);
     p.value_steps_ = steps_of(p.tape_, value_demanded, next);
     p.jacobian_steps_ = steps_of(p.jacobian_tape_, jacobian_demanded, next);
   }
@@ -1017,27 +996,36 @@ Evaluator::Evaluator(std::shared_ptr<const Program> program)
   if (values_.empty()) values_.push_back(0.0);
 }
 
+// The outputs and the Jacobian's computed entries are gathered one by one: a wide copy
+// of slots the steps have just written, one by one, would wait for those stores to
+// reach the cache (no store-to-load forwarding), which stalls the processor where it
+// could overlap this call with the next. The image it copies wide is never written.
 void Evaluator::values(double* out) {
   const Program& p = *program_;
   double* v = values_.data();
   run(p.value_steps_.data(), v);
-  for (const Program::Copy& c : p.value_copies_) v[c.to] = v[c.from];
-  std::copy_n(v + p.output_image_, p.outputs_, out);
+  const int* slots = p.output_slots_.data();
+  for (int r = 0, m = p.outputs_; r < m; ++r) out[r] = v[slots[r]];
 }
 
 void Evaluator::jacobian(double* out, double* J, int ld) {
   const Program& p = *program_;
   double* v = values_.data();
   run(p.jacobian_steps_.data(), v);
-  for (const Program::Copy& c : p.jacobian_copies_) v[c.to] = v[c.from];
   const int m = p.outputs_, n = p.inputs_;
-  std::copy_n(v + p.output_image_, m, out);
-  const double* image = v + p.jacobian_image_;
-  if (ld == m)  // J is the image
+  const int* slots = p.output_slots_.data();
+  for (int r = 0; r < m; ++r) out[r] = v[slots[r]];
+  const double* image = v + p.jacobian_image_;  // the constant entries and the zeros
+  const Program::JacobianEntry* e = p.jacobian_entries_.data();
+  const Program::JacobianEntry* end = e + p.jacobian_entries_.size();
+  if (ld == m) {  // J is the image, then its computed entries
     std::copy_n(image, static_cast<std::ptrdiff_t>(m) * n, J);
-  else
+    for (; e < end; ++e) J[e->dense] = v[e->slot];
+  } else {
     for (int k = 0; k < n; ++k)
       std::copy_n(image + static_cast<std::ptrdiff_t>(k) * m, m, J + static_cast<std::ptrdiff_t>(k) * ld);
+    for (; e < end; ++e) J[e->r + static_cast<std::ptrdiff_t>(e->k) * ld] = v[e->slot];
+  }
 }
 
 }  // namespace aidrive::expr

@@ -117,13 +117,11 @@ class Program {
   std::vector<Instruction> tape_, jacobian_tape_;
   std::vector<std::vector<bool>> uses_;  ///< [output][variable]
 
-  // What the evaluator runs. The register file is [inputs | constants | outputs' image
-  // (outputs()) | the Jacobian's image (outputs() x inputs(), column-major) | the rest].
-  // An instruction whose result is an output or a Jacobian entry writes it in its image
-  // (the entries that are constants are there from the start, the structural zeros stay
-  // 0), so a call ends with a copy of each image; `copies` are the entries that another
-  // already holds (an input, a value used twice). Each list of steps ends with Op::end,
-  // so the loop tests no bound.
+  // What the evaluator runs. The register file is [inputs | constants | the Jacobian's
+  // image (outputs() x inputs(), column-major: its constant entries, the structural
+  // zeros 0) | the rest]; a call copies the image into J, then each computed entry
+  // from its slot, and each output from its slot. Each list of steps ends with
+  // Op::end, so the loop tests no bound.
   struct Step {
     Instruction::Op op;
     int a, b, out;
@@ -131,13 +129,14 @@ class Program {
     int e;     ///< pick: the other choice
     double c;  ///< pow_const's exponent
   };
-  struct Copy {
-    int to, from;
+  struct JacobianEntry {
+    int r, k, dense, slot;  ///< J(r, k), at r + k outputs() in the image
   };
   std::vector<double> initial_;  ///< the register file before the first call
-  int output_image_ = 0, jacobian_image_ = 0;
+  int jacobian_image_ = 0;
+  std::vector<int> output_slots_;
+  std::vector<JacobianEntry> jacobian_entries_;  ///< the computed ones
   std::vector<Step> value_steps_, jacobian_steps_;
-  std::vector<Copy> value_copies_, jacobian_copies_;
 };
 
 /// Evaluates a Program. Sized once: evaluation does not allocate.
@@ -147,6 +146,13 @@ class Evaluator {
   const Program& program() const { return *program_; }
   /// The flat input vector (variables at Program::offset); write before evaluating.
   double* input() { return values_.data(); }
+  /// input()[offset + i] = from[i], i < n, one element at a time: std::copy's wide
+  /// moves would read a caller's array that it has just written one element at a time
+  /// (a state update), which waits for those stores to reach the cache.
+  void set_input(int offset, const double* from, int n) {
+    double* z = values_.data() + offset;
+    for (int i = 0; i < n; ++i) z[i] = from[i];
+  }
   /// out[r] = output r (outputs() values).
   void values(double* out);
   /// out[r] = output r and J = d out / d input, outputs() x inputs(), column-major

@@ -446,16 +446,15 @@ namespace {
 // Value g(mu_x^(0)) and Jacobian J of an expression map of mu, into `value`, `J`.
 void evaluate_map(expr::Evaluator& e, const double* mu0, int n_x, Eigen::VectorXd& value,
                   Eigen::MatrixXd& J) {
-  std::copy(mu0, mu0 + n_x, e.input());
+  e.set_input(0, mu0, n_x);
   e.jacobian(value.data(), J.data(), static_cast<int>(J.rows()));
 }
 
 // f(mu_x^(0), eta) and J_f = [df/dmu | df/deta] into w.f0, w.J_f.
 void evaluate_f(const LayerModel& m, const double* mx, const double* eta, LayerWork& w) {
   const int nx = m.n_x;
-  double* in = w.f->input();
-  std::copy(mx, mx + nx, in);
-  std::copy(eta, eta + nx, in + nx);
+  w.f->set_input(0, mx, nx);
+  w.f->set_input(nx, eta, nx);
   w.f->jacobian(w.f0.data(), w.J_f.data(), nx);
 }
 

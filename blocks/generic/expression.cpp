@@ -100,13 +100,14 @@ void Expression::initial_state(VecMap xc, VecMap) const {
 
 // z = [inputs...; x; t] into the evaluator's input vector.
 void Expression::load(const Context& c, expr::Evaluator& e) const {
-  double* z = e.input();
+  int at = 0;
   for (std::size_t i = 0; i < input_names_.size(); ++i) {
     const Vector& u = c.u(i);
-    z = std::copy(u.data(), u.data() + u.size(), z);
+    e.set_input(at, u.data(), static_cast<int>(u.size()));
+    at += static_cast<int>(u.size());
   }
-  z = std::copy(c.xc.data(), c.xc.data() + c.xc.size(), z);
-  *z = c.t;
+  e.set_input(at, c.xc.data(), static_cast<int>(c.xc.size()));
+  e.input()[at + c.xc.size()] = c.t;
 }
 
 void Expression::output(const Context& c, std::span<Vector> y) {

@@ -99,7 +99,9 @@ Params top(int order, bool as_expressions) {
   return p;
 }
 
-double layer_step_ns(int repeats, long calls, bool as_expressions) {
+// (a template: each layer its own instantiation, for a profiler to tell them apart)
+template <bool as_expressions>
+double layer_step_ns(int repeats, long calls) {
   Layer l(top(3, as_expressions));
   const int n = l.continuous_state_size();
   Eigen::VectorXd x = Eigen::VectorXd::Constant(n, 0.1), dx(n);
@@ -140,9 +142,8 @@ Times model_times(int repeats, long calls, expr::Evaluator& e, bool chained) {
   });
   t.tape_v = ns_per_call(repeats, calls, [&](long i) {
     vary(i);
-    double* z = e.input();
-    std::copy(mu, mu + 5, z);
-    std::copy(eta, eta + 2, z + 5);
+    e.set_input(0, mu, 5);
+    e.set_input(5, eta, 2);
     e.values(f);
     sink = sink + f[4];
   });
@@ -153,9 +154,8 @@ Times model_times(int repeats, long calls, expr::Evaluator& e, bool chained) {
   });
   t.tape_j = ns_per_call(repeats, calls, [&](long i) {
     vary(i);
-    double* z = e.input();
-    std::copy(mu, mu + 5, z);
-    std::copy(eta, eta + 2, z + 5);
+    e.set_input(0, mu, 5);
+    e.set_input(5, eta, 2);
     e.jacobian(f, J, 5);
     sink = sink + J[22];
   });
@@ -171,8 +171,8 @@ int main(int argc, char** argv) {
   expr::Evaluator e(std::make_shared<const expr::Program>(expr::Program::compile(model, s)));
   const Times independent = model_times(repeats, calls, e, false);
   const Times chained = model_times(repeats, calls, e, true);
-  const double linear = layer_step_ns(repeats, calls / 4, false);
-  const double as_expr = layer_step_ns(repeats, calls / 4, true);
+  const double linear = layer_step_ns<false>(repeats, calls / 4);
+  const double as_expr = layer_step_ns<true>(repeats, calls / 4);
 
   fmt::print("## Expressions against hand-written C++ (bench_expression)\n\n");
   fmt::print(
