@@ -458,7 +458,7 @@ void for_operands(const Instruction& ins, F&& f) {
 // 0 / x simplified, and every instruction shared with one already emitted.
 struct Differentiator {
   Program& p;
-  std::vector<double> value;  // per id: a constant's value, or NaN-free 0 for run-time slots
+  std::vector<double> value;  // per id: a constant's value (0 for a run-time slot)
   std::vector<bool> constant;
   std::map<std::uint64_t, int> constant_ids;
   using Key = std::tuple<int, int, int, int, int, std::uint64_t>;
@@ -474,6 +474,7 @@ struct Differentiator {
       const auto id = static_cast<std::size_t>(p.inputs_) + i;
       value[id] = constants[i];
       constant[id] = true;
+      constant_ids.emplace(std::bit_cast<std::uint64_t>(constants[i]), static_cast<int>(id));
     }
     for (const Instruction& ins : p.tape_) {
       if (ins.op == Op::sincos) {
@@ -497,9 +498,6 @@ struct Differentiator {
   int K(double v) {
     const auto bits = std::bit_cast<std::uint64_t>(v);
     if (auto it = constant_ids.find(bits); it != constant_ids.end()) return it->second;
-    for (std::size_t i = 0; i < value.size(); ++i)  // a constant of the expressions
-      if (constant[i] && std::bit_cast<std::uint64_t>(value[i]) == bits)
-        return constant_ids[bits] = static_cast<int>(i);
     return constant_ids[bits] = fresh(v, true);
   }
   bool is(int id, double v) const {

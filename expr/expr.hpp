@@ -1,7 +1,8 @@
 // Expressions over named variables and parameters, compiled once into an
-// evaluation tape that gives values and exact Jacobians (forward-mode automatic
-// differentiation: every instruction carries its local partial derivatives and
-// the chain rule runs along the tape). Knows nothing of blocks or diagrams.
+// evaluation tape that gives values and exact Jacobians (the forward-mode chain rule
+// applied at compile time: each Jacobian entry is an expression of the values' slots,
+// emitted onto a second tape with constants folded and subexpressions shared).
+// Knows nothing of blocks or diagrams.
 //
 //   (eta[0] - mu[0]) / tau        mu[2] * cos(mu[1])        -x[0]^2 + max(u[0], 0)
 //

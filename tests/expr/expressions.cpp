@@ -170,6 +170,76 @@ TEST_CASE("sin and cos of one operand are one instruction, with the values and J
   for (int r = 0; r < 4; ++r) CHECK(v[r] == y[r]);
 }
 
+TEST_CASE("the Jacobian's instructions fold constants, share the values' and fuse a sin with "
+          "its derivative's cos",
+          "[expr]") {
+  const double z[6] = {0.7, -0.3, 0.4, 1.25, -1.2, 0.0};
+  const auto jacobian = [&](const std::shared_ptr<const Program>& p) {
+    Evaluator ev(p);
+    std::copy(z, z + 6, ev.input());
+    Eigen::MatrixXd J = Eigen::MatrixXd::Constant(p->outputs(), 6, std::nan(""));
+    std::vector<double> y(static_cast<std::size_t>(p->outputs()));
+    ev.jacobian(y.data(), J.data(), p->outputs());
+    return J;
+  };
+  // d ((u0 - x0) / tau) is -1/tau and 1/tau: constants, no instruction
+  const auto linear = compile({"(u[0] - x[0]) / tau"});
+  CHECK(linear->tape_size() == 2);
+  CHECK(linear->jacobian_tape_size() == 2);
+  const Eigen::MatrixXd Jl = jacobian(linear);
+  CHECK(Jl(0, 0) == -2.0);
+  CHECK(Jl(0, 3) == 2.0);
+  CHECK(Jl(0, 1) == 0.0);
+  // d sin(x2) = cos(x2): the sin becomes one sincos that gives both
+  const auto sine = compile({"sin(x[2])"});
+  CHECK(sine->tape_size() == 1);
+  CHECK(sine->jacobian_tape_size() == 1);
+  CHECK(jacobian(sine)(0, 2) == Approx(std::cos(z[2])).epsilon(1e-15));
+  // d (x0 cos x2)/d x0 is the cos on the tape, d (x0 sin x2)/d x2 = x0 cos x2 is output 0,
+  // d (x0 cos x2)/d x2 = x0 (-sin x2) = -(x0 sin x2) the negation of output 1: 3 + 1
+  const auto rotation = compile({"x[0] * cos(x[2])", "x[0] * sin(x[2])"});
+  CHECK(rotation->tape_size() == 3);
+  CHECK(rotation->jacobian_tape_size() == 4);
+  const Eigen::MatrixXd Jr = jacobian(rotation);
+  const double c = std::cos(z[2]), s = std::sin(z[2]);
+  CHECK(Jr(0, 0) == Approx(c).epsilon(1e-15));
+  CHECK(Jr(1, 0) == Approx(s).epsilon(1e-15));
+  CHECK(Jr(0, 2) == Approx(-z[0] * s).epsilon(1e-15));
+  CHECK(Jr(1, 2) == Approx(z[0] * c).epsilon(1e-15));
+  for (int k : {1, 3, 4, 5}) CHECK(Jr.col(k).isZero(0.0));
+}
+
+TEST_CASE("outputs that are inputs, constants or another output's value, and constant "
+          "Jacobian entries, are all written on every call",
+          "[expr]") {
+  const std::vector<std::string> e = {"u[1]", "3", "x[0] * x[1]", "x[0] * x[1]",
+                                      "2 * x[2] - u[0]"};
+  Evaluator ev(compile(e));
+  for (int ld : {5, 7}) {
+    for (double shift : {0.0, 0.5}) {  // a second call at another point
+      const double z[6] = {0.7 + shift, -0.3, 0.4, 1.25, -1.2 - shift, 0.0};
+      std::copy(z, z + 6, ev.input());
+      Eigen::MatrixXd J = Eigen::MatrixXd::Constant(ld, 6, std::nan(""));
+      double y[5], v[5];
+      ev.values(v);
+      ev.jacobian(y, J.data(), ld);
+      const double expect[5] = {z[4], 3.0, z[0] * z[1], z[0] * z[1], 2 * z[2] - z[3]};
+      Eigen::MatrixXd dJ = Eigen::MatrixXd::Zero(5, 6);  // d/d[x0 x1 x2 u0 u1 t]
+      dJ(0, 4) = 1;
+      dJ(2, 0) = dJ(3, 0) = z[1];
+      dJ(2, 1) = dJ(3, 1) = z[0];
+      dJ(4, 2) = 2;
+      dJ(4, 3) = -1;
+      for (int r = 0; r < 5; ++r) {
+        CHECK(y[r] == expect[r]);
+        CHECK(v[r] == expect[r]);
+      }
+      CHECK(J.topRows(5) == dJ);
+      if (ld > 5) CHECK(J.bottomRows(ld - 5).array().isNaN().all());
+    }
+  }
+}
+
 TEST_CASE("the value pass's fused pairs (a op b) op c give the numbers of the two operations, "
           "for every pair of + - * /",
           "[expr]") {
