@@ -177,12 +177,13 @@ int main(int argc, char** argv) {
   fmt::print("## Expressions against hand-written C++ (bench_expression)\n\n");
   fmt::print(
       "A unicycle model in a belief, f(mu, eta) = [(eta_0 - v)/T, (eta_1 - omega)/T, omega, "
-      "v cos(heading), v sin(heading)] (5 outputs of 7 inputs, {} instructions on the tape), "
+      "v cos(heading), v sin(heading)] (5 outputs of 7 inputs, {} instructions on the value tape, {} "
+      "on the Jacobian's), "
       "evaluated from its tape (expr/expr.hpp) and hand-written in C++ (out of line, one "
       "sincos); median CPU time of {} repeats of {} calls. Independent calls: the processor "
       "overlaps one call with the next; chained: each call's input depends on the previous "
       "call's output, as in a simulation.\n\n",
-      e.program().tape_size(), repeats, calls);
+      e.program().tape_size(), e.program().jacobian_tape_size(), repeats, calls);
   fmt::print("| what | calls | hand-written C++ | expression tape | ratio |\n"
              "|---|---|---:|---:|---:|\n");
   for (const auto& [name, t] :
