@@ -614,9 +614,9 @@ struct Differentiator {
   }
 
   // Steps of a tape (slots already final): an arithmetic instruction whose only use is
-  // operand a of another arithmetic instruction moves into it as one superinstruction
+  // operand a of another (or of a negation) moves into it as one superinstruction
   // (slots are written once, so computing it later gives the same number). `demanded`:
-  // the slots read after the steps (the images' entries and the copies' sources).
+  // the slots read after the steps (the outputs and the Jacobian's computed entries).
   static std::vector<Program::Step> steps_of(const std::vector<Instruction>& tape,
                                       const std::vector<int>& demanded, int slots) {
     std::vector<int> uses(static_cast<std::size_t>(slots), 0);

@@ -163,7 +163,7 @@ class Evaluator {
  private:
   static void run(const Program::Step* steps, double* v);
   std::shared_ptr<const Program> program_;
-  std::vector<double> values_;  ///< the register file (Program: inputs, constants, images, rest)
+  std::vector<double> values_;  ///< the register file (Program: inputs, constants, the Jacobian's image, the rest)
 };
 
 }  // namespace aidrive::expr
