@@ -4,7 +4,8 @@
 
 namespace aidrive {
 
-Layer::Layer(const Params& p) : m_(parse_layer_model(p)), w_(m_) {
+Layer::Layer(const Params& p)
+    : m_(parse_layer_model(p)), w_(m_), kernel_(make_layer_kernel(m_, w_)) {
   const int lx = m_.len(m_.n_x), lv = m_.len(m_.n_v);
   state_size_ = lx + lv + m_.n_a;
   dx_ = Vector::Zero(state_size_);
@@ -46,22 +47,20 @@ void Layer::initial_state(VecMap xc, VecMap xd) const {
 }
 
 void Layer::output(const Context& c, std::span<Vector> y) {
-  const ConstVecMap& x = state(c);
-  const int lx = m_.len(m_.n_x), lv = m_.len(m_.n_v);
-  const auto mu_x = x.segment(0, lx);
-  const auto mu_v = x.segment(lx, lv);
-  y[out_mu_x_] = mu_x;
+  const double* x = state(c).data();
+  LayerOutputs out;  // written in place: the state outputs, F_h (eq. 5.1), up (eq. 5.4)
+  out.mu_x = y[out_mu_x_].data();
   if (m_.n_v > 0) {
-    y[out_mu_v_] = mu_v;
-    y[out_down_] = mu_v.head(m_.n_v);
+    out.mu_v = y[out_mu_v_].data();
+    out.down = y[out_down_].data();
   }
-  if (m_.n_a > 0) y[out_action_] = x.segment(lx + lv, m_.n_a).cwiseMax(m_.a_min).cwiseMin(m_.a_max);
-  layer_errors(m_, mu_x, mu_v, c.u(in_prior_), input_or_empty(c, in_y_), w_);  // eq. 4.8, 4.9, 5.2
+  if (m_.n_a > 0) out.action = y[out_action_].data();
+  out.free_energy = y[out_F_].data();
+  out.up = y[out_up_].data();
+  kernel_->output(x, c.u(in_prior_).data(), input_or_null(c, in_y_), out);  // eq. 4.8, 4.9, 5.2
   fresh_ = true;
   fresh_t_ = c.t;
-  fresh_x_ = x.data();
-  y[out_F_][0] = layer_free_energy(m_, w_);
-  layer_up(m_, w_, y[out_up_]);
+  fresh_x_ = x;
 }
 
 void Layer::rhs(const Context& c, VecMap dx) {
@@ -69,15 +68,10 @@ void Layer::rhs(const Context& c, VecMap dx) {
   // output() just before at this instant are still valid (engine/block.hpp). A
   // direct caller that skipped output(), or passes another t or state buffer, gets
   // them anew.
-  const ConstVecMap& x = state(c);
-  if (!errors_fresh(c)) {
-    const int lx = m_.len(m_.n_x), lv = m_.len(m_.n_v);
-    layer_errors(m_, x.segment(0, lx), x.segment(lx, lv), c.u(in_prior_), input_or_empty(c, in_y_),
-                 w_);
-  }
+  const double* x = state(c).data();
+  if (!errors_fresh(c)) kernel_->errors(x, c.u(in_prior_).data(), input_or_null(c, in_y_));
   fresh_ = false;  // used once: the next call at this instant may follow a state change
-  layer_rhs_from_errors(m_, x, input_or_empty(c, in_below_), w_, dx,
-                        in_causes_ >= 0 ? c.u(in_causes_).data() : nullptr);
+  kernel_->flow(x, input_or_null(c, in_below_), input_or_null(c, in_causes_), dx.data());
 }
 
 void Layer::derivatives(const Context& c, VecMap dxc) {
@@ -86,9 +80,7 @@ void Layer::derivatives(const Context& c, VecMap dxc) {
 
 void Layer::update(const Context& c, VecMap xd_next) {
   rhs(c, VecMap(dx_.data(), dx_.size()));
-  xd_next += dx_ / m_.rate;  // forward Euler, h = 1/rate
-  auto a = xd_next.tail(m_.n_a);
-  a = a.cwiseMax(m_.a_min).cwiseMin(m_.a_max);  // clamp the state: no windup
+  kernel_->euler(dx_.data(), xd_next.data());  // forward Euler, h = 1/rate; actions clamped
 }
 
 // The columns of the linear maps, from the layer equations applied to unit

@@ -4,6 +4,9 @@
 // with two wires: top.down -> bottom.prior and bottom.up -> top.below.
 #pragma once
 
+#include <memory>
+
+#include "blocks/ai/layer_kernel.hpp"
 #include "blocks/ai/layer_model.hpp"
 #include "engine/block.hpp"
 #include "engine/registry.hpp"
@@ -13,6 +16,8 @@ namespace aidrive {
 class Layer : public Block {
  public:
   explicit Layer(const Params& p);
+  Layer(const Layer&) = delete;  // the kernel points into m_ and w_
+  Layer& operator=(const Layer&) = delete;
 
   int continuous_state_size() const override { return discrete() ? 0 : state_size_; }
   int discrete_state_size() const override { return discrete() ? state_size_ : 0; }
@@ -30,6 +35,8 @@ class Layer : public Block {
   void jacobian(const Context& c, BlockJacobian& J) override;
 
   const LayerModel& model() const { return m_; }
+  /// The step's arithmetic, chosen from the model's sizes when the block is built.
+  const LayerKernel& kernel() const { return *kernel_; }
 
  private:
   bool discrete() const { return m_.rate > 0; }
@@ -37,8 +44,8 @@ class Layer : public Block {
     return state_segment_name({{"mu_x", m_.len(m_.n_x)}, {"mu_v", m_.len(m_.n_v)}, {"a", m_.n_a}}, i);
   }
   const ConstVecMap& state(const Context& c) const { return discrete() ? c.xd : c.xc; }
-  const Vector& input_or_empty(const Context& c, int index) const {
-    return index >= 0 ? c.u(static_cast<std::size_t>(index)) : empty_;
+  const double* input_or_null(const Context& c, int index) const {
+    return index >= 0 ? c.u(static_cast<std::size_t>(index)).data() : nullptr;
   }
   void rhs(const Context& c, VecMap dx);
   void linear_part();
@@ -48,7 +55,8 @@ class Layer : public Block {
 
   LayerModel m_;
   LayerWork w_;
-  Vector empty_, dx_;
+  std::unique_ptr<LayerKernel> kernel_;  // works on m_ and w_
+  Vector dx_;
   int state_size_ = 0;
   // The flow and `up` are linear in the state and inputs (eq. 4.9, 5.2, 2.13,
   // 5.5, 6.1, 5.4) but for the action bounds: their matrices, taken once.

@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "blocks/ai/kinematic_map.hpp"
+#include "blocks/ai/layer_equations.hpp"
 #include "engine/errors.hpp"
 #include "expr/parameters.hpp"
 
@@ -389,55 +390,59 @@ LayerWork::LayerWork(const LayerModel& m)
 // components, fused per equation: with the few components and orders of a layer
 // (sizes known only at run time) the calls and loop setup of one Eigen
 // expression per term cost more than the arithmetic (tests/bench/bench_layer,
-// docs/PERFORMANCE.md). Generalized vectors are order-major: element k*n + j is
+// docs/PERFORMANCE.md). The loops of the linear model are in layer_equations.hpp,
+// shared with the compile-time-sized kernels of layer_kernel.cpp; here they run with
+// the diagram's sizes. Generalized vectors are order-major: element k*n + j is
 // order k of component j; matrices are column-major, G(r, j) = G.data()[j*rows + r].
 
 namespace {
-// The products with G_y, G_v, dy_dv are a few rows and columns: the kernels below
-// take their sizes as template arguments when both are 1..3 (unrolled loops) and
-// as run-time values (R = C = 0) otherwise; the sizes still come from the diagram.
+using layer_eq::Fixed;
+
+layer_eq::RunTimeSizes sizes(const LayerModel& m) {
+  return {m.n_x, m.n_y, m.n_v, m.n_a, m.order};
+}
+
+// The products with G_y, G_v, dy_dv are a few rows and columns: `f` gets their sizes
+// as compile-time constants (Fixed<1..3>: unrolled loops) when both are 1..3 and as
+// run-time ints otherwise; the sizes still come from the diagram.
 template <class F>
 void with_small_sizes(int r, int c, F&& f) {
   auto cols = [&](auto R) {
     switch (c) {
       case 1:
-        return f(R, std::integral_constant<int, 1>{});
+        return f(R, Fixed<1>{});
       case 2:
-        return f(R, std::integral_constant<int, 2>{});
+        return f(R, Fixed<2>{});
       case 3:
-        return f(R, std::integral_constant<int, 3>{});
+        return f(R, Fixed<3>{});
       default:
-        return f(std::integral_constant<int, 0>{}, std::integral_constant<int, 0>{});
+        return f(r, c);
     }
   };
   switch (r) {
     case 1:
-      return cols(std::integral_constant<int, 1>{});
+      return cols(Fixed<1>{});
     case 2:
-      return cols(std::integral_constant<int, 2>{});
+      return cols(Fixed<2>{});
     case 3:
-      return cols(std::integral_constant<int, 3>{});
+      return cols(Fixed<3>{});
     default:
-      return f(std::integral_constant<int, 0>{}, std::integral_constant<int, 0>{});
+      return f(r, c);
   }
 }
 
-// out[k*r + i] = a[k*r + i] - sum_j G(i, j) x[k*c + j] for orders k = 0..p: a~ - (I ⊗ G) x~
-// (eq. 2.7) and xi = Pi out.
+// out = a~ - (I ⊗ G) x~ for orders k = 0..p (eq. 2.7) and xi = Pi out.
 void minus_per_order(const Eigen::MatrixXd& G, const double* a, const double* x, const double* pi,
                      int orders, double* out, double* xi) {
-  with_small_sizes(static_cast<int>(G.rows()), static_cast<int>(G.cols()), [&](auto R, auto C) {
-    const int r = R ? R() : static_cast<int>(G.rows()), c = C ? C() : static_cast<int>(G.cols());
-    const double* g = G.data();
-    const double *ak = a, *xk = x, *pk = pi;
-    double *ok = out, *qk = xi;
-    for (int k = 0; k < orders; ++k, ak += r, xk += c, ok += r, qk += r, pk += r)
-      for (int i = 0; i < r; ++i) {
-        double s = 0.0;
-        for (int j = 0; j < c; ++j) s += g[j * r + i] * xk[j];
-        ok[i] = ak[i] - s;
-        qk[i] = pk[i] * ok[i];
-      }
+  with_small_sizes(static_cast<int>(G.rows()), static_cast<int>(G.cols()), [&](auto r, auto c) {
+    layer_eq::minus_per_order(r, c, orders, G.data(), a, x, pi, out, xi);
+  });
+}
+
+// out -= (I ⊗ G)^T z~ for orders k = 0..p.
+void sub_per_order_transpose(const Eigen::MatrixXd& G, const double* z, int orders, double* out) {
+  with_small_sizes(static_cast<int>(G.rows()), static_cast<int>(G.cols()), [&](auto r, auto c) {
+    layer_eq::sub_per_order_transpose(r, c, orders, G.data(), z, out);
   });
 }
 }  // namespace
@@ -493,19 +498,14 @@ void map_errors(expr::Evaluator* e, const Eigen::MatrixXd& G, Eigen::VectorXd& g
 }  // namespace
 
 void state_errors(const LayerModel& m, const double* mu_x, const double* eta, LayerWork& w) {
-  const int nx = m.n_x, lx = m.len(nx);
-  double *ex = w.eps_x.data(), *xx = w.xi_x.data();
-  const double* pix = m.pi_x.data();
-  if (m.f) {
-    nonlinear_eps_x(m, mu_x, eta, w);
-  } else {
-    const double tau = m.tau;
-    // eps_x^(k) = mu_x^(k+1) - f(mu_x^(k)) = mu_x^(k+1) + mu_x^(k)/tau, mu_x^(p+1) = 0 (eq. 4.9)
-    for (int i = 0; i < lx - nx; ++i) ex[i] = mu_x[i + nx] + mu_x[i] / tau;
-    for (int i = lx - nx; i < lx; ++i) ex[i] = mu_x[i] / tau;
-    for (int j = 0; j < nx; ++j) ex[j] -= eta[j] / tau;  // order 0 only: - eta/tau (eq. 4.1)
+  if (!m.f) {  // eps_x^(k) = mu_x^(k+1) + mu_x^(k)/tau, - eta/tau on order 0 (eq. 4.9)
+    layer_eq::state_errors(sizes(m), m.tau, mu_x, eta, m.pi_x.data(), w.eps_x.data(),
+                           w.xi_x.data());
+    return;
   }
-  for (int i = 0; i < lx; ++i) xx[i] = pix[i] * ex[i];  // xi = Pi eps
+  nonlinear_eps_x(m, mu_x, eta, w);
+  const int lx = m.len(m.n_x);
+  for (int i = 0; i < lx; ++i) w.xi_x[i] = m.pi_x[i] * w.eps_x[i];  // xi = Pi eps
 }
 
 void sensory_errors(const LayerModel& m, const double* mu_x, const double* y, LayerWork& w) {
@@ -536,13 +536,7 @@ void layer_errors(const LayerModel& m, const gc::CRef& mu_x, const gc::CRef& mu_
 
 namespace {
 double half_weighted_square(const Eigen::VectorXd& eps, const Eigen::VectorXd& xi) {
-  const double *e = eps.data(), *x = xi.data();
-  const Eigen::Index n = eps.size();
-  double s0 = 0.0, s1 = 0.0;  // two partial sums: half the dependency chain
-  Eigen::Index i = 0;
-  for (; i + 1 < n; i += 2) s0 += e[i] * x[i], s1 += e[i + 1] * x[i + 1];  // eps^T Pi eps
-  if (i < n) s0 += e[i] * x[i];
-  return 0.5 * (s0 + s1);
+  return layer_eq::half_weighted_square(static_cast<int>(eps.size()), eps.data(), xi.data());
 }
 }  // namespace
 
@@ -553,27 +547,8 @@ double layer_free_energy(const LayerModel& m, const LayerWork& w) {
   return F;
 }
 
-namespace {
-// out[k*c + j] -= sum_i G(i, j) z[k*r + i] for orders k: out -= (I ⊗ G)^T z~.
-void sub_per_order_transpose(const Eigen::MatrixXd& G, const double* z, int orders, double* out) {
-  with_small_sizes(static_cast<int>(G.rows()), static_cast<int>(G.cols()), [&](auto R, auto C) {
-    const int r = R ? R() : static_cast<int>(G.rows()), c = C ? C() : static_cast<int>(G.cols());
-    const double* g = G.data();
-    const double* zk = z;
-    double* ok = out;
-    for (int k = 0; k < orders; ++k, zk += r, ok += c)
-      for (int j = 0; j < c; ++j) {
-        double s = 0.0;
-        for (int i = 0; i < r; ++i) s += g[j * r + i] * zk[i];
-        ok[j] -= s;
-      }
-  });
-}
-}  // namespace
-
 void layer_dF_dmu_x(const LayerModel& m, const LayerWork& w, gc::Ref out) {
-  const int nx = m.n_x, lx = m.len(nx), orders = m.order + 1;
-  const double tau = m.tau;
+  const int nx = m.n_x, orders = m.order + 1;
   const double* xx = w.xi_x.data();
   double* g = out.data();
   if (m.f) {
@@ -587,8 +562,7 @@ void layer_dF_dmu_x(const LayerModel& m, const LayerWork& w, gc::Ref out) {
       }
   } else {
     // (D + I/tau)^T xi_x: D^T moves order k-1 up to k, plus xi_x/tau (eq. 4.14)
-    for (int j = 0; j < nx; ++j) g[j] = xx[j] / tau;
-    for (int i = nx; i < lx; ++i) g[i] = xx[i - nx] + xx[i] / tau;
+    layer_eq::state_dF_dmu_x(sizes(m), m.tau, xx, g);
   }
   // d eps_y/d mu_x = -G_y (or -dg_y/dmu), eq. 4.14; -G_v (or -dg_v/dmu), eq. 5.5
   if (m.n_y > 0) sub_per_order_transpose(m.g_y ? w.J_gy : m.G_y, w.xi_y.data(), orders, g);
@@ -600,28 +574,12 @@ void causal_dF_dmu_x(const LayerModel& m, const LayerWork& w, double* out) {
 }
 
 void layer_dF_dmu_v(const LayerModel& m, const LayerWork& w, const gc::CRef& below, gc::Ref out) {
-  const int ny = m.n_y, nv = m.n_v, p = m.order;
-  const bool sign_model = m.has_dy_dv();
-  const double* S = m.dy_dv.data();
-  for (int k = 0; k <= p; ++k)
-    for (int r = 0; r < nv; ++r) {
-      const int i = k * nv + r;
-      double g = w.xi_v[i];  // d eps_v/d mu_v = I, eq. 5.2
-      if (sign_model)
-        for (int q = 0; q < ny; ++q) g += S[r * ny + q] * w.xi_y[k * ny + q];  // eq. 5.18
-      if (k == 0) g += m.c * below[r];  // c dF_{h-1}/d eta_{h-1}, eq. 6.1
-      out[i] = g;
-    }
+  layer_eq::dF_dmu_v(sizes(m), m.c, m.has_dy_dv() ? m.dy_dv.data() : nullptr, w.xi_v.data(),
+                     w.xi_y.data(), below.data(), out.data());  // eq. 5.2, 5.18, 6.1
 }
 
 void layer_dF_da(const LayerModel& m, const LayerWork& w, gc::Ref out) {
-  const int ny = m.n_y;
-  const double* A = m.dy_da.data();
-  for (int i = 0; i < m.n_a; ++i) {
-    double g = 0.0;  // (dy/da)^T Pi_y^(0) eps_y^(0), order 0 only (eq. 2.14, 4.15)
-    for (int r = 0; r < ny; ++r) g += A[i * ny + r] * w.xi_y[r];
-    out[i] = g;
-  }
+  layer_eq::dF_da(sizes(m), m.dy_da.data(), w.xi_y.data(), out.data());  // eq. 2.14, 4.15
 }
 
 void layer_up(const LayerModel& m, const LayerWork& w, gc::Ref out) {
@@ -635,27 +593,19 @@ void layer_up(const LayerModel& m, const LayerWork& w, gc::Ref out) {
     }
     return;
   }
-  for (int j = 0; j < m.n_x; ++j)
-    out[j] = -w.xi_x[j] / m.tau;  // d eps_x^(0)/d eta = -I/tau, eq. 5.4
+  layer_eq::up(sizes(m), m.tau, w.xi_x.data(), out.data());  // d eps_x^(0)/d eta = -I/tau, eq. 5.4
 }
 
 void layer_flow(const LayerModel& m, const LayerWork& w, const gc::CRef& mu_x, const gc::CRef& mu_v,
                 const gc::CRef& a, gc::Ref dmu_x, gc::Ref dmu_v, gc::Ref da) {
-  // Locals and raw pointers: a store through dmu_x could otherwise alias m.kappa_x.
-  const auto flow = [](int n, int len, double kappa, const double* mu, const double* grad,
-                       double* out) {
-    for (int i = 0; i < len - n; ++i)
-      out[i] = mu[i + n] - kappa * grad[i];                         // D mu~ - kappa dF/dmu~
-    for (int i = len - n; i < len; ++i) out[i] = -kappa * grad[i];  // mu^(p+1) = 0
-  };
   // mu_x~' = D mu_x~ - kappa_x dF/dmu_x~ (eq. 2.13, 5.5); mu_v~' likewise (eq. 5.4, 6.1)
-  flow(m.n_x, m.len(m.n_x), m.kappa_x, mu_x.data(), w.dF_dmu_x.data(), dmu_x.data());
-  if (m.n_v > 0) flow(m.n_v, m.len(m.n_v), m.kappa_v, mu_v.data(), w.dF_dmu_v.data(), dmu_v.data());
-  for (int i = 0; i < m.n_a; ++i) {
-    const double rate = -m.kappa_a * w.dF_da[i];  // eq. 2.14
-    const bool held = (a[i] >= m.a_max[i] && rate > 0) || (a[i] <= m.a_min[i] && rate < 0);
-    da[i] = held ? 0.0 : rate;  // no windup on a bound
-  }
+  layer_eq::belief_flow(m.n_x, m.len(m.n_x), m.kappa_x, mu_x.data(), w.dF_dmu_x.data(),
+                        dmu_x.data());
+  if (m.n_v > 0)
+    layer_eq::belief_flow(m.n_v, m.len(m.n_v), m.kappa_v, mu_v.data(), w.dF_dmu_v.data(),
+                          dmu_v.data());
+  layer_eq::action_flow(m.n_a, m.kappa_a, w.dF_da.data(), a.data(), m.a_min.data(),
+                        m.a_max.data(), da.data());  // eq. 2.14, held on a bound
 }
 
 void layer_rhs_from_errors(const LayerModel& m, const gc::CRef& x, const gc::CRef& below,
