@@ -578,15 +578,16 @@ int main(int argc, char** argv) {
     const double b = r.block.median, fn = r.func.median, d = r.dyn.median, f = r.fixed.median;
     fmt::print(
         "Order {}: the block API step takes {:.0f} ns, {:.1f}x the fixed-size hand-written code "
-        "by the ratio of the medians (target 1.5). Its measured decomposition, ratios of the "
-        "medians above: "
-        "dynamic sizes alone, the same hand-written equations with MatrixXd, cost {:.2f}x; the "
-        "layer's shared functions (general loops over one layer's LayerWork vectors, sizes "
-        "from the diagram) are {:.2f}x the dynamic-size hand-written code; the block interface "
-        "(virtual calls, contexts, copying the state outputs mu_x, mu_v, down and action every "
-        "step; the wired inputs are read in place, as in the engine) adds {:.2f}x. A two-layer step through the "
+        "by the ratio of the medians (target 1.5). For these shapes the two layer blocks run "
+        "compile-time-sized kernels (blocks/ai/layer_kernel.hpp, chosen when a block is built); "
+        "the general path they replace for other shapes, the shared functions called without "
+        "the block API, is {:.2f}x the fixed-size code, and the same hand-written equations "
+        "with dynamic sizes (MatrixXd) {:.2f}x. The block API path also pays the block "
+        "interface (virtual calls, contexts, the state outputs mu_x, mu_v, down and action "
+        "written every step; the wired inputs are read in place, as in the engine) and the "
+        "Euler update of its dynamic-size state vectors. A two-layer step through the "
         "block API is {:.2f} us, {:.3f} % of one core at the thesis' 500 Hz loop.\n\n",
-        r.order, b, b / f, d / f, fn / d, b / fn, b / 1000, b * 500 / 1e9 * 100);
+        r.order, b, b / f, fn / f, d / f, b / 1000, b * 500 / 1e9 * 100);
   }
 
   // FLOPs of the hand-written step against the scalar peak of this core.
