@@ -1,10 +1,11 @@
 // The layer's equations for the linear model (tau, G_y, G_v; thesis ch. 4-5), written
-// once as loops over sizes that are either compile-time constants or run-time values.
-// layer_model.cpp instantiates them with the sizes of the diagram (any layer); the
-// compile-time-sized kernels of layer_kernel.cpp instantiate them with the few sizes
-// that the shipped diagrams use, so that the compiler unrolls and packs the loops.
-// One source for both: the same operations in the same order, so a kernel's results
-// equal the general path's bit for bit (tests/ai/layer_kernel.cpp checks it).
+// once as loops over sizes that are run-time ints or compile-time constants (Fixed<N>,
+// unrolled): layer_model.cpp runs them with the diagram's sizes, with the products'
+// few rows and columns as constants where they are 1..3. The compile-time-sized
+// kernels of layer_kernel.cpp implement the same equations on Eigen fixed-size
+// vectors (and take `each` and action_flow from here); they must do the operations of
+// these loops in the same order, so that both give the same numbers bit for bit
+// (tests/ai/layer_kernel.cpp checks it).
 //
 // Generalized vectors are order-major: element k*n + j is order k of component j.
 // Matrices are column-major, G(r, j) = G[j*rows + r]. Pointers marked __restrict
@@ -206,14 +207,6 @@ void action_flow(N n, double kappa_a, const double* __restrict grad, const doubl
     const bool held = (a[i] >= a_max[i] && rate > 0) || (a[i] <= a_min[i] && rate < 0);
     out[i] = held ? 0.0 : rate;  // no windup on a bound
   });
-}
-
-/// out = min(max(a, a_min), a_max): the actions clamped to their bounds (the
-/// operations of Eigen's cwiseMax(a_min).cwiseMin(a_max)); `out` may be `a`.
-template <class N>
-void clamp(N n, const double* a, const double* __restrict a_min, const double* __restrict a_max,
-           double* out) {
-  each(n, [&](int i) { out[i] = std::min(std::max(a[i], a_min[i]), a_max[i]); });
 }
 
 }  // namespace aidrive::layer_eq

@@ -157,6 +157,12 @@ TEST_CASE("a hierarchical layer step allocates nothing on the heap", "[ai][alloc
                      "generalizer",
                      {{"order", num(order)}, {"rate", num(20)}, {"method", str("window")}})),
                  {2});
+      // Orders 3 and 6 run the compile-time-sized kernels (blocks/ai/layer_kernel.hpp),
+      // other orders and the nonlinear model the general path: both are counted.
+      const bool kernels = order == 3 || order == 6;
+      CHECK(dynamic_cast<Layer&>(top.block()).kernel().compile_time_sized() ==
+            (kernels && !nonlinear));
+      CHECK(dynamic_cast<Layer&>(bottom.block()).kernel().compile_time_sized() == kernels);
       top.in("prior") = random_vector(rng, 3);
       top.in("y") = random_vector(rng, order + 1);
       bottom.in("y") = random_vector(rng, 2 * (order + 1));
