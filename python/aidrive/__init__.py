@@ -22,7 +22,13 @@ import os
 import re
 import sys
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError as _missing:  # another python3 first on PATH (pyenv, a virtualenv)
+    raise ImportError(
+        f"aidrive needs numpy, which {sys.executable} cannot import ({_missing}); "
+        "README's set-up installs Debian's python3-numpy for /usr/bin/python3: run "
+        "/usr/bin/python3, or install numpy for this interpreter (docs/python.md)") from _missing
 
 # Plugins (shared libraries adding block types) take the engine's symbols from the
 # program that loads them: the extension shares its symbols (RTLD_GLOBAL), as the CLI does.

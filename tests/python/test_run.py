@@ -1,6 +1,8 @@
 # aidrive.run: the same log as the CLI, overrides, errors mapped to the CLI's exit classes,
 # the GIL released while it simulates.
 import os
+import subprocess
+import sys
 import threading
 import time
 
@@ -123,3 +125,11 @@ def test_a_stop_event_stops_the_run_at_its_next_hit(tmp_path):
     assert log.interrupted and log["t"][-1] < 2e4
     assert log.attrs["stats"]["t_end"] == log["t"][-1]
     assert log.attrs["record"]["status"]["exit"] == 130
+
+
+def test_an_interpreter_without_numpy_is_told_what_to_install():
+    child = subprocess.run(
+        [sys.executable, "-c", "import sys; sys.modules['numpy'] = None; import aidrive"],
+        capture_output=True, text=True)
+    assert child.returncode != 0
+    assert "aidrive needs numpy" in child.stderr and "python3-numpy" in child.stderr, child.stderr
