@@ -14,6 +14,7 @@
   X(rosenbrock2)           \
   X(euler)                 \
   X(arkode)                \
+  X(rosenbrock3)           \
   /* a new solver: one more line above this one */
 
 namespace aidrive {

@@ -7,12 +7,14 @@
 // with the overrides of diagrams/experiments/thesis_experiments.yaml, no log.
 //
 //   bench_closed_loop [repetitions (default 3)] [duration s (default 6, the experiments')]
-//                     [jacobian: blocks (default) or difference] [loops: all (default) or arkode]
+//                     [jacobian: blocks (default) or difference]
+//                     [loops: all (default), or a solver's name, e.g. arkode or rosenbrock3]
 //
 // `difference` sets time.jacobian: difference (the implicit solvers difference the
 // whole diagram instead of assembling the blocks' Jacobians), to measure what the
-// block Jacobians change; `arkode` adds the 500 Hz loop and continuous beliefs under
-// ARKODE, to compare it with CVODE (the default-solver rule, docs/engine.md).
+// block Jacobians change; a solver's name (`arkode`, `rosenbrock3`) adds the 500 Hz
+// loop and continuous beliefs under that solver at its default tolerances, to compare
+// it with CVODE in the same run (the default-solver rule, docs/engine.md).
 //
 // Prints a Markdown section (scripts/bench.sh assembles docs/PERFORMANCE.md):
 // per case the median CPU time of this process over the repetitions (the
@@ -51,7 +53,7 @@ int main(int argc, char** argv) {
   const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   const double duration = argc > 2 ? std::atof(argv[2]) : 6.0;
   const std::string jacobian = argc > 3 ? argv[3] : "blocks";
-  const bool with_arkode = argc > 4 && std::string(argv[4]) == "arkode";
+  const std::string extra = argc > 4 && std::string(argv[4]) != "all" ? argv[4] : "";
   const auto diagrams =
       (std::filesystem::path(__FILE__).parent_path() / "../../diagrams").lexically_normal();
   Registry registry;
@@ -79,9 +81,9 @@ int main(int argc, char** argv) {
       {"500 Hz discrete, rosenbrock2 0.5 ms", "tuning/loop_500hz.yaml", "rosenbrock2"},
       {"continuous, CVODE", "tuning/loop_continuous.yaml", ""},
   };
-  if (with_arkode) {
-    loops.push_back({"500 Hz discrete, arkode", "tuning/loop_500hz.yaml", "arkode"});
-    loops.push_back({"continuous, arkode", "tuning/loop_continuous.yaml", "arkode"});
+  if (!extra.empty()) {
+    loops.push_back({"500 Hz discrete, " + extra, "tuning/loop_500hz.yaml", extra});
+    loops.push_back({"continuous, " + extra, "tuning/loop_continuous.yaml", extra});
   }
 
   fmt::print("## Closed loop: the thesis' 8 experiments (bench_closed_loop)\n\n");

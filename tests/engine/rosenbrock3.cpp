@@ -1,0 +1,180 @@
+// The error-controlled Rosenbrock-W solver rosenbrock3 (ROS34PW2) on systems
+// with known solutions: its order, its error control, its landing on the stop
+// times and its Jacobian reuse.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include <catch2/catch.hpp>
+
+#include "tests/support/sim_helpers.hpp"
+
+using aidrive::test::run_yaml;
+
+namespace {
+using Exact = std::function<std::vector<double>(double)>;
+
+// A linear damped oscillator, a nonlinear rotation (angular speed r^2 = 1.25)
+// beside x' = -x^2, and a stiff Prothero-Robinson problem driven by time.
+struct Problem {
+  const char* name;
+  const char* blocks;
+  Exact exact;
+};
+const Problem problems[] = {
+    {"linear", R"y(sys: {type: expression, inputs: [], dx: ["x[1]", "-4 * x[0] - 0.4 * x[1]"], x0: [1, 0.5], y: ["x[0]", "x[1]"]})y",
+     [](double t) {
+       // x = e^(-0.2 t) (cos(w t) + (0.5 + 0.2) / w sin(w t)), w = sqrt(3.96)
+       const double w = std::sqrt(3.96), e = std::exp(-0.2 * t), c = 0.7 / w;
+       const double x = e * (std::cos(w * t) + c * std::sin(w * t));
+       const double v = e * ((-0.2 + c * w) * std::cos(w * t) + (-0.2 * c - w) * std::sin(w * t));
+       return std::vector<double>{x, v};
+     }},
+    {"nonlinear",
+     R"y(sys: {type: expression, inputs: [], dx: ["-x[1] * (x[0]^2 + x[1]^2)", "x[0] * (x[0]^2 + x[1]^2)", "-x[2]^2"], x0: [1, 0.5, 1], y: ["x[0]", "x[1]", "x[2]"]})y",
+     [](double t) {
+       const double a = 1.25 * t;
+       return std::vector<double>{std::cos(a) - 0.5 * std::sin(a), std::sin(a) + 0.5 * std::cos(a),
+                                  1 / (1 + t)};
+     }},
+    {"stiff, time-dependent",
+     R"y(sys: {type: expression, inputs: [], dx: ["-1.0e4 * (x[0] - sin(t)) + cos(t)"], x0: [0], y: ["x[0]"]})y",
+     [](double t) { return std::vector<double>{std::sin(t)}; }},
+};
+
+struct Outcome {
+  double error;  // largest absolute error over the logged rows
+  aidrive::RunStats stats;
+};
+
+Outcome solve(const Problem& p, const std::string& time) {
+  auto r = run_yaml(fmt::format(R"(
+time: {{duration: 2.0, solver: rosenbrock3, {}}}
+blocks:
+  {}
+log: {{rate: 10, signals: [sys.y]}}
+)",
+                                time, p.blocks));
+  double worst = 0;
+  for (std::size_t k = 0; k < r.log.rows(); ++k) {
+    const auto exact = p.exact(r.log.t()[k]);
+    for (std::size_t i = 0; i < exact.size(); ++i)
+      worst = std::max(worst, std::abs(r.log.column(fmt::format("sys.y[{}]", i))[k] - exact[i]));
+  }
+  return {worst, r.stats};
+}
+}  // namespace
+
+TEST_CASE("rosenbrock3 converges with order 3 on a linear and a nonlinear problem",
+          "[engine][solver]") {
+  // Tolerances so loose that every step is max_step: the method's own order shows.
+  for (const Problem& p : {problems[0], problems[1]}) {
+    INFO(p.name);
+    std::vector<double> e;
+    for (double h : {0.02, 0.01, 0.005})
+      e.push_back(solve(p, fmt::format("rtol: 1.0, atol: 1.0, max_step: {}", h)).error);
+    INFO("errors " << e[0] << " " << e[1] << " " << e[2]);
+    // Halving the step divides the error by 2^3 = 8 (measured 7.6-8.1); a method
+    // of order 2 would give 4.
+    CHECK(e[0] / e[1] == Approx(8).margin(1.5));
+    CHECK(e[1] / e[2] == Approx(8).margin(1.5));
+  }
+}
+
+TEST_CASE("rosenbrock3 steps over a stiff mode driven by time at 200 times its time constant",
+          "[engine][solver]") {
+  // x' = -1e4 (x - sin t) + cos t at h lambda = 200: L-stable, the error stays
+  // O(h^2 / lambda) (Prothero and Robinson's order reduction of one-step methods
+  // in the stiff limit: measured 2.2e-9, 5.5e-10 and 1.3e-10, as the method
+  // computed with the exact f_t gives).
+  std::vector<double> e;
+  for (double h : {0.02, 0.01, 0.005})
+    e.push_back(solve(problems[2], fmt::format("rtol: 1.0, atol: 1.0, max_step: {}", h)).error);
+  INFO("errors " << e[0] << " " << e[1] << " " << e[2]);
+  CHECK(e[0] < 1e-8);
+  CHECK(e[0] / e[1] == Approx(4).margin(1));
+  CHECK(e[1] / e[2] == Approx(4).margin(1));
+}
+
+TEST_CASE("rosenbrock3's error follows its tolerance", "[engine][solver]") {
+  for (const Problem& p : {problems[0], problems[1]}) {
+    INFO(p.name);
+    double previous = 1.0;
+    long previous_steps = 0;
+    for (double rtol : {1e-4, 1e-6, 1e-8}) {
+      INFO("rtol " << rtol);
+      const Outcome o = solve(p, fmt::format("rtol: {}, atol: {}", rtol, rtol * 1e-2));
+      UNSCOPED_INFO(p.name << " rtol " << rtol << ": error " << o.error << ", steps "
+                           << o.stats.solver_steps);
+      CHECK(o.error < 100 * rtol);  // the global error of a 2 s run: tens of rtol
+      CHECK(o.error < previous / 10);  // 100x tighter: clearly smaller
+      CHECK(o.stats.solver_steps > previous_steps);
+      previous = o.error;
+      previous_steps = o.stats.solver_steps;
+    }
+  }
+}
+
+TEST_CASE("rosenbrock3 lands on every stop time exactly, with steps longer than the intervals",
+          "[engine][solver]") {
+  // x' = t: x = t^2 / 2, a polynomial an order-3 method integrates exactly, so
+  // the only error left would be a step that ends off a logged instant (1/3 s apart).
+  auto r = run_yaml(R"(
+time: {duration: 2.0, solver: rosenbrock3}
+blocks:
+  sys: {type: expression, inputs: [], dx: ["t"], x0: [0], y: ["x[0]"]}
+log: {rate: 3, signals: [sys.y]}
+)");
+  REQUIRE(r.log.rows() == 7);
+  for (std::size_t k = 0; k < r.log.rows(); ++k) {
+    const double t = r.log.t()[k];
+    CHECK(r.log.column("sys.y[0]")[k] == Approx(t * t / 2).margin(1e-13));
+  }
+  CHECK(r.stats.solver_steps <= 20);  // the first steps grow to the interval, then one each
+}
+
+TEST_CASE("rosenbrock3 keeps its Jacobian and step across hits and counts its work",
+          "[engine][solver]") {
+  // x' = -x + u, u a 20 Hz hold of a sine: a reset at every hit (u changes),
+  // the system linear: a Jacobian is formed at the start and after a rejected
+  // step only, never because of a reset.
+  auto r = run_yaml(R"(
+time: {duration: 1.0, solver: rosenbrock3, rtol: 1.0e-6, atol: 1.0e-8}
+blocks:
+  src: {type: sine, amplitude: 1, frequency: 1}
+  u:   {type: zoh, rate: 20}
+  sys: {type: state_space, A: [[-1]], B: [[1]], C: [[1]], initial: [0]}
+wires: [src.out -> u.in, u.out -> sys.in]
+log: {rate: 20, signals: [sys.out, u.out]}
+)");
+  const auto& s = r.stats;
+  INFO("steps " << s.solver_steps << ", restarts " << s.solver_restarts << ", jacobians "
+                << s.jacobians << ", LUs " << s.linear_setups << ", rejections "
+                << s.error_test_fails << ", rhs " << s.rhs_evals);
+  CHECK(s.solver_restarts >= 19);
+  CHECK(s.solver_steps >= 20);  // at least one per 50 ms interval
+  CHECK(s.jacobians <= 1 + s.error_test_fails);
+  CHECK(s.jacobians < s.solver_restarts / 2);
+  CHECK(s.linear_setups < s.solver_steps);  // an LU serves several steps
+  // 4 RHS per attempted step, 2 per Jacobian (f and its time difference), 1 for the first step.
+  CHECK(s.rhs_evals == 4 * (s.solver_steps + s.error_test_fails) + 2 * s.jacobians + 1);
+  // The exact solution: over each hold interval x relaxes to the held u.
+  const auto& x = r.log.column("sys.out[0]");
+  const auto& u = r.log.column("u.out[0]");
+  double exact = 0, worst = 0;
+  for (std::size_t k = 1; k < x.size(); ++k) {
+    exact = u[k - 1] + (exact - u[k - 1]) * std::exp(-0.05);
+    worst = std::max(worst, std::abs(x[k] - exact));
+  }
+  CHECK(worst < 1e-5);
+}
+
+TEST_CASE("rosenbrock3 honours time.max_step", "[engine][solver]") {
+  const Problem& p = problems[0];
+  const Outcome free = solve(p, "rtol: 1.0e-3, atol: 1.0e-5");
+  const Outcome capped = solve(p, "rtol: 1.0e-3, atol: 1.0e-5, max_step: 0.001");
+  CHECK(free.stats.solver_steps < 1000);
+  CHECK(capped.stats.solver_steps >= 2000);  // 2 s at most 1 ms a step
+}
