@@ -634,7 +634,9 @@ int end_program(int code) {
 
 // The --help footer of run and check: the registered solvers.
 std::string solvers_help() {
-  std::string text = "Solvers (time.solver; the first is the default):";
+  std::string text =
+      "Solvers (time.solver; without it the default rule picks rosenbrock3 where a discrete "
+      "output drives continuous states, else cvode-bdf, and `aidrive check` says which):";
   for (const SolverInfo* s : solvers()) text += fmt::format("\n  {:<12} {}", s->name, s->summary);
   return text;
 }

@@ -87,9 +87,10 @@ bool discrete_output_drives_continuous_state(const Diagram& d) {
 SolverChoice default_solver(const Diagram& d) {
   if (d.xc_total == 0) return {&find_solver("cvode-bdf"), "no continuous state: no solver runs"};
   if (discrete_output_drives_continuous_state(d))
-    return {&find_solver("cvode-bdf"),
+    return {&find_solver("rosenbrock3"),
             "a discrete output drives continuous states (a reset at every hit that changes "
-            "it): cvode-bdf, the fastest error-controlled solver measured on such diagrams"};
+            "it): rosenbrock3, one-step and error-controlled, the fastest such solver measured "
+            "on such diagrams"};
   return {&find_solver("cvode-bdf"),
           "the default for a diagram whose continuous states no discrete output drives "
           "(no resets at the hits): variable-order BDF keeps its history"};

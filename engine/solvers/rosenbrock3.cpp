@@ -22,9 +22,11 @@
 // <= 1, the next h = h * 0.9 err^(-1/3) within [0.2, 5] (the estimate is O(h^3)).
 // T is the diagram's Jacobian, formed at the first step and after a rejected
 // step only: kept across accepted steps and hits (one-step: a reset loses
-// nothing and keeps h). One LU of W (the engine's Eigen block-triangular
-// solver) serves every step of the same h and T; an interval between hits is
-// cut into equal steps, so equal intervals reuse it. Allocation-free per step.
+// nothing; it starts with the step that suited the start of the last interval,
+// as a jump at a hit starts the same fast transient again). One LU of W (the
+// engine's Eigen block-triangular solver) serves every step of the same h and
+// T; an interval between hits is cut into equal steps, so that its last one
+// lands on the stop time exactly. Allocation-free per step.
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -119,7 +121,13 @@ class Rosenbrock3 final : public Solver {
     if (!W_ || !r_nv_ || !ls_) throw RuntimeError("could not create the rosenbrock3 solver");
   }
 
-  void reset(double) override { ++stats_->solver_restarts; }  // one-step: h and T stay
+  // One-step: nothing to forget, T stays. A jump starts a transient like the
+  // last one did: start with the step that suited the start of the last interval.
+  void reset(double) override {
+    ++stats_->solver_restarts;
+    if (h_start_ > 0) h_ = h_start_;
+    after_reset_ = true;
+  }
 
   void integrate(double t0, double t1, double span) override {
     double t = t0;
@@ -156,20 +164,29 @@ class Rosenbrock3 final : public Solver {
     }
     *y_ = y1_;
     ++stats_->solver_steps;
+    if (after_reset_) h_start_ = capped(h * growth(err));
+    after_reset_ = false;
     h_ = next_step(h, shortened, err);
     fresh_ = rejected_ = false;
     failures_in_row_ = 0;
     return true;
   }
 
+  // The controller's factor after an accepted step with error norm err.
+  double growth(double err) const {
+    return std::clamp(safety * std::pow(std::max(err, 1e-10), -1.0 / 3.0), min_factor,
+                      rejected_ ? 1.0 : max_factor);
+  }
+
   // The step after an accepted one of size h with error norm err.
   double next_step(double h, bool shortened, double err) const {
-    const double grow = std::clamp(safety * std::pow(std::max(err, 1e-10), -1.0 / 3.0),
-                                   min_factor, rejected_ ? 1.0 : max_factor);
+    const double grow = growth(err);
     double next = grow >= 1.0 && grow <= 1.2 ? h : h * grow;  // small growth: keep h and its LU
     if (shortened && grow >= 1.0) next = std::max(next, h_);  // cut to land: keep the controller's
-    return opt_->max_step > 0 ? std::min(next, opt_->max_step) : next;
+    return capped(next);
   }
+
+  double capped(double h) const { return opt_->max_step > 0 ? std::min(h, opt_->max_step) : h; }
 
   // The stages of eq. (7.4') into U_, y1_ and the error estimate err_.
   bool stages_at(double t, double h) {
@@ -287,7 +304,8 @@ class Rosenbrock3 final : public Solver {
   N_Vector r_nv_ = nullptr;
   std::array<N_Vector, stages> u_nv_{};
   double h_ = 0.0, h_factored_ = 0.0;  // the controller's step; the step W is factored for
-  bool jacobian_ok_ = false, fresh_ = false, rejected_ = false;
+  double h_start_ = 0.0;                // the step to start with after a reset
+  bool jacobian_ok_ = false, fresh_ = false, rejected_ = false, after_reset_ = false;
   int failures_in_row_ = 0;
   std::string last_failure_;
 };

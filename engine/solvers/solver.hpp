@@ -74,7 +74,7 @@ struct SolverInfo {
   std::unique_ptr<Solver> (*make)();
 };
 
-/// Every registered solver, the default (cvode-bdf) first.
+/// Every registered solver, cvode-bdf (the default rule's answer without resets) first.
 const std::vector<const SolverInfo*>& solvers();
 /// The solver called `name`, or an old alias of it (then `note`, if given,
 /// says what to write instead). Throws InputError listing the names.

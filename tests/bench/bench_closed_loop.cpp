@@ -9,6 +9,7 @@
 //   bench_closed_loop [repetitions (default 3)] [duration s (default 6, the experiments')]
 //                     [jacobian: blocks (default) or difference]
 //                     [loops: all (default), or a solver's name, e.g. arkode or rosenbrock3]
+//                     [overrides of that solver's loops, e.g. time.rtol=1e-5 ...]
 //
 // `difference` sets time.jacobian: difference (the implicit solvers difference the
 // whole diagram instead of assembling the blocks' Jacobians), to measure what the
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
   const double duration = argc > 2 ? std::atof(argv[2]) : 6.0;
   const std::string jacobian = argc > 3 ? argv[3] : "blocks";
   const std::string extra = argc > 4 && std::string(argv[4]) != "all" ? argv[4] : "";
+  const std::vector<std::string> extra_sets(argv + std::min(argc, 5), argv + argc);
   const auto diagrams =
       (std::filesystem::path(__FILE__).parent_path() / "../../diagrams").lexically_normal();
   Registry registry;
@@ -75,6 +77,7 @@ int main(int argc, char** argv) {
   };
   struct Loop {
     std::string name, include, solver;  // solver "" = the diagram's (cvode-bdf)
+    std::vector<std::string> sets = {};
   };
   std::vector<Loop> loops = {
       {"500 Hz discrete, CVODE", "tuning/loop_500hz.yaml", ""},
@@ -82,8 +85,10 @@ int main(int argc, char** argv) {
       {"continuous, CVODE", "tuning/loop_continuous.yaml", ""},
   };
   if (!extra.empty()) {
-    loops.push_back({"500 Hz discrete, " + extra, "tuning/loop_500hz.yaml", extra});
-    loops.push_back({"continuous, " + extra, "tuning/loop_continuous.yaml", extra});
+    std::string label = extra;
+    for (const auto& o : extra_sets) label += " " + o;
+    loops.push_back({"500 Hz discrete, " + label, "tuning/loop_500hz.yaml", extra, extra_sets});
+    loops.push_back({"continuous, " + label, "tuning/loop_continuous.yaml", extra, extra_sets});
   }
 
   fmt::print("## Closed loop: the thesis' 8 experiments (bench_closed_loop)\n\n");
@@ -119,6 +124,7 @@ int main(int argc, char** argv) {
         overrides.push_back(parse_override("time.solver=" + loop.solver));
         overrides.push_back(parse_override("time.step=0.0005"));
       }
+      for (const auto& o : loop.sets) overrides.push_back(parse_override(o));
       overrides.push_back(parse_override("time.jacobian=" + jacobian));
       overrides.push_back(parse_override(fmt::format("time.duration={}", duration)));
       std::vector<double> walls, cpus;

@@ -156,6 +156,20 @@ TEST_CASE("aidrive check gives the old solver name ros2 its new name and one dep
   CHECK_THAT(named, Contains("solver cvode-bdf: time.solver\n"));  // the choice and why
 }
 
+TEST_CASE("aidrive check names the default rule's solver and why when time.solver is deleted",
+          "[cli][solver]") {
+  // The thesis diagram: the 500 Hz controller's held outputs drive the plant.
+  const auto hybrid = sh("check " + aidrive::test::source_path("diagrams/hierarchical.yaml") +
+                         " --set time.solver=~");
+  INFO(hybrid.out);
+  REQUIRE(hybrid.code == 0);
+  CHECK_THAT(hybrid.out, Contains("solver rosenbrock3: a discrete output drives continuous states"));
+  // A plant without any discrete block: variable-order BDF.
+  const auto plain = sh("check " + example("damped_oscillator.yaml") + " --set time.solver=~");
+  INFO(plain.out);
+  CHECK_THAT(plain.out, Contains("solver cvode-bdf: the default for a diagram whose continuous"));
+}
+
 TEST_CASE("run --help and check --help list every registered solver", "[cli][solver]") {
   const auto run_help = sh("run --help").out, check_help = sh("check --help").out;
   for (const aidrive::SolverInfo* s : aidrive::solvers()) {

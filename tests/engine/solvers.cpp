@@ -331,6 +331,9 @@ wires: [cmd.out -> u.in, u.out -> g.in, g.out -> sys.in]
   auto d = aidrive::load_diagram_string(hybrid, registry);
   CHECK(aidrive::discrete_output_drives_continuous_state(*d.diagram));
   CHECK(d.time.solver == aidrive::default_solver(*d.diagram).solver->name);
+  // The one-step, error-controlled Rosenbrock-W method: nothing lost at a reset
+  // (docs/PERFORMANCE.md: faster than CVODE on all 8 thesis experiments).
+  CHECK(d.time.solver == "rosenbrock3");
   CHECK_THAT(d.time.solver_why, Catch::Contains("a discrete output drives continuous states"));
   // The same plant driven by the continuous step alone: no discrete output reaches it.
   std::string continuous = hybrid;
@@ -338,6 +341,7 @@ wires: [cmd.out -> u.in, u.out -> g.in, g.out -> sys.in]
   auto c = aidrive::load_diagram_string(continuous, registry);
   CHECK_FALSE(aidrive::discrete_output_drives_continuous_state(*c.diagram));
   CHECK_THAT(c.time.solver_why, Catch::Contains("no discrete output drives"));
+  CHECK(c.time.solver == "cvode-bdf");  // nothing restarts it: BDF keeps its history
   // A discrete block that holds the path (a zoh after a zoh) still drives it; one
   // that only reads the state does not.
   std::string reads = continuous;
