@@ -20,13 +20,16 @@
 // Error control: the WRMS norm of the estimate with weights 1 / (rtol |y| + atol)
 // (as CVODE's; |y| the larger of the step's ends), a step accepted where it is
 // <= 1, the next h = h * 0.9 err^(-1/3) within [0.2, 5] (the estimate is O(h^3)).
+// A W-method keeps its order with W = I - gamma h_f T factored for another step
+// h_f: it is I - gamma h T' with T' = (h_f / h) T, so one LU serves the steps
+// within 20 % of h_f (and the same T) while h changes.
 // T is the diagram's Jacobian, formed at the first step and after a rejected
 // step only: kept across accepted steps and hits (one-step: a reset loses
 // nothing; it starts with the step that suited the start of the last interval,
 // as a jump at a hit starts the same fast transient again). One LU of W (the
-// engine's Eigen block-triangular solver) serves every step of the same h and
-// T; an interval between hits is cut into equal steps, so that its last one
-// lands on the stop time exactly. Allocation-free per step.
+// engine's Eigen block-triangular solver) serves every step of about the same h and
+// T (above); an interval between hits is cut into equal steps, so that its last
+// one lands on the stop time exactly. Allocation-free per step.
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -151,7 +154,7 @@ class Rosenbrock3 final : public Solver {
   // `shortened`: h is below the controller's step (cut to land on a stop time).
   bool step(double t, double h, bool shortened) {
     if (!jacobian_ok_ && !form_jacobian(t, h)) return retry_smaller(t, h);
-    if (h != h_factored_ && !factor(h)) return retry_smaller(t, h);
+    if (!factored_for(h) && !factor(h)) return retry_smaller(t, h);
     if (!stages_at(t, h)) return retry_smaller(t, h);
     const double err = error_norm();
     if (!(err <= 1.0)) {  // rejected (or NaN): smaller, with a fresh Jacobian
@@ -163,6 +166,7 @@ class Rosenbrock3 final : public Solver {
       return false;
     }
     *y_ = y1_;
+    h_last_ = h;
     ++stats_->solver_steps;
     if (after_reset_) h_start_ = capped(h * growth(err));
     after_reset_ = false;
@@ -181,9 +185,19 @@ class Rosenbrock3 final : public Solver {
   // The step after an accepted one of size h with error norm err.
   double next_step(double h, bool shortened, double err) const {
     const double grow = growth(err);
-    double next = grow >= 1.0 && grow <= 1.2 ? h : h * grow;  // small growth: keep h and its LU
+    double next = h * grow;
     if (shortened && grow >= 1.0) next = std::max(next, h_);  // cut to land: keep the controller's
     return capped(next);
+  }
+
+  // Does the factored W = I - gamma h_f T serve a step h? It is I - gamma h T'
+  // with T' = (h_f / h) T, another approximate Jacobian, which a W-method allows
+  // at its full order: kept within 20 % of h_f while h changes (|R(-inf)| <= 0.34
+  // there instead of 0), refactored for h once h repeats (L-stable again).
+  bool factored_for(double h) const {
+    if (h == h_factored_) return true;
+    return h_factored_ > 0 && h != h_last_ && h <= reuse_ratio * h_factored_ &&
+           h * reuse_ratio >= h_factored_;
   }
 
   double capped(double h) const { return opt_->max_step > 0 ? std::min(h, opt_->max_step) : h; }
@@ -287,7 +301,7 @@ class Rosenbrock3 final : public Solver {
                                    why.empty() ? "no step succeeded" : why));
   }
 
-  static constexpr double safety = 0.9, min_factor = 0.2, max_factor = 5.0;
+  static constexpr double safety = 0.9, min_factor = 0.2, max_factor = 5.0, reuse_ratio = 1.2;
   static constexpr long max_tries = 100000;  // steps and retries in one interval
   static constexpr int max_failures = 20;    // failed RHS / LU in a row
   static inline const Coefficients coef{};
@@ -305,6 +319,7 @@ class Rosenbrock3 final : public Solver {
   std::array<N_Vector, stages> u_nv_{};
   double h_ = 0.0, h_factored_ = 0.0;  // the controller's step; the step W is factored for
   double h_start_ = 0.0;                // the step to start with after a reset
+  double h_last_ = 0.0;                 // the last accepted step
   bool jacobian_ok_ = false, fresh_ = false, rejected_ = false, after_reset_ = false;
   int failures_in_row_ = 0;
   std::string last_failure_;
