@@ -23,13 +23,14 @@
 // A W-method keeps its order with W = I - gamma h_f T factored for another step
 // h_f: it is I - gamma h T' with T' = (h_f / h) T, so one LU serves the steps
 // within 20 % of h_f (and the same T) while h changes.
-// T is the diagram's Jacobian, formed at the first step and after a rejected
-// step only: kept across accepted steps and hits (one-step: a reset loses
-// nothing; it starts with the step that suited the start of the last interval,
-// as a jump at a hit starts the same fast transient again). One LU of W (the
-// engine's Eigen block-triangular solver) serves every step of about the same h and
-// T (above); an interval between hits is cut into equal steps, so that its last
-// one lands on the stop time exactly. Allocation-free per step.
+// The LU goes through the engine's Eigen block-triangular solver. T is the
+// diagram's Jacobian, formed at the first step and after a rejected step only:
+// kept across accepted steps and hits (one-step: a reset loses nothing; it
+// starts with the step that suited the start of the last interval, as a jump at
+// a hit starts the same fast transient again). An interval between stops is cut
+// into equal steps, the last one landing on the stop time exactly. Stages stay
+// within the interval, so the modes held from its major step hold through them.
+// Allocation-free per step.
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -52,17 +53,19 @@ constexpr int stages = 4;
 using Square = std::array<std::array<double, stages>, stages>;
 using Row = std::array<double, stages>;
 
-// ROS34PW2 (Rang and Angermann 2005), as printed: gamma, alpha_ij, gamma_ij (i > j), b, b^.
+// ROS34PW2 (Rang and Angermann 2005): gamma, alpha_ij, gamma_ij (i > j), b, b^. Checked
+// when written: the order conditions to order 3 (and 2 for b^) to 1e-16, order 3 with
+// an exact, a zero and a random T, b = last row of alpha + gamma (stiffly accurate), R(-inf) = 0.
 constexpr double gamma_ = 4.3586652150845900e-01;
 constexpr Square alpha_ij = {{{0, 0, 0, 0},
                               {8.7173304301691801e-01, 0, 0, 0},
                               {8.4457060015369423e-01, -1.1299064236484185e-01, 0, 0},
                               {0, 0, 1, 0}}};
-constexpr Square gamma_ij = {{{0, 0, 0, 0},
-                              {-8.7173304301691801e-01, 0, 0, 0},
-                              {-9.0338057013044082e-01, 5.4180672388095326e-02, 0, 0},
-                              {2.4212380706095346e-01, -1.2232505839045147e+00,
-                               5.4526025533510214e-01, 0}}};
+constexpr Square gamma_ij = {
+    {{0, 0, 0, 0},
+     {-8.7173304301691801e-01, 0, 0, 0},
+     {-9.0338057013044082e-01, 5.4180672388095326e-02, 0, 0},
+     {2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01, 0}}};
 constexpr Row b = {2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00,
                    4.3586652150845900e-01};
 constexpr Row b_hat = {3.7810903145819369e-01, -9.6042292212423178e-02, 5.0e-01,
@@ -115,7 +118,8 @@ class Rosenbrock3 final : public Solver {
     const Eigen::Index n = x.size();
     J_ = Eigen::MatrixXd::Zero(n, n);
     U_ = Eigen::MatrixXd::Zero(n, stages);
-    for (Eigen::VectorXd* v : {&f_t_, &f0_, &f1_, &Y_, &r_, &y1_, &err_}) *v = Eigen::VectorXd::Zero(n);
+    for (Eigen::VectorXd* v : {&f_t_, &f0_, &f1_, &Y_, &r_, &y1_, &err_})
+      *v = Eigen::VectorXd::Zero(n);
     if (SUNContext_Create(nullptr, &sun_) != 0) throw RuntimeError("SUNContext_Create failed");
     W_ = SUNDenseMatrix(n, n, sun_);
     r_nv_ = N_VMake_Serial(n, r_.data(), sun_);
@@ -228,8 +232,7 @@ class Rosenbrock3 final : public Solver {
 
   // || err ||_WRMS with weights 1 / (rtol max(|y|, |y1|) + atol).
   double error_norm() const {
-    const auto scale =
-        opt_->rtol * y_->cwiseAbs().cwiseMax(y1_.cwiseAbs()).array() + opt_->atol;
+    const auto scale = opt_->rtol * y_->cwiseAbs().cwiseMax(y1_.cwiseAbs()).array() + opt_->atol;
     return std::sqrt((err_.array() / scale).square().mean());
   }
 
@@ -318,8 +321,8 @@ class Rosenbrock3 final : public Solver {
   N_Vector r_nv_ = nullptr;
   std::array<N_Vector, stages> u_nv_{};
   double h_ = 0.0, h_factored_ = 0.0;  // the controller's step; the step W is factored for
-  double h_start_ = 0.0;                // the step to start with after a reset
-  double h_last_ = 0.0;                 // the last accepted step
+  double h_start_ = 0.0;               // the step to start with after a reset
+  double h_last_ = 0.0;                // the last accepted step
   bool jacobian_ok_ = false, fresh_ = false, rejected_ = false, after_reset_ = false;
   int failures_in_row_ = 0;
   std::string last_failure_;

@@ -4,10 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
-
-#include <catch2/catch.hpp>
 
 #include "tests/support/sim_helpers.hpp"
 
@@ -24,7 +23,8 @@ struct Problem {
   Exact exact;
 };
 const Problem problems[] = {
-    {"linear", R"y(sys: {type: expression, inputs: [], dx: ["x[1]", "-4 * x[0] - 0.4 * x[1]"], x0: [1, 0.5], y: ["x[0]", "x[1]"]})y",
+    {"linear",
+     R"y(sys: {type: expression, inputs: [], dx: ["x[1]", "-4 * x[0] - 0.4 * x[1]"], x0: [1, 0.5], y: ["x[0]", "x[1]"]})y",
      [](double t) {
        // x = e^(-0.2 t) (cos(w t) + (0.5 + 0.2) / w sin(w t)), w = sqrt(3.96)
        const double w = std::sqrt(3.96), e = std::exp(-0.2 * t), c = 0.7 / w;
@@ -119,7 +119,7 @@ TEST_CASE("rosenbrock3's error follows its tolerance", "[engine][solver]") {
       const Outcome o = solve(p, fmt::format("rtol: {}, atol: {}", rtol, rtol * 1e-2));
       UNSCOPED_INFO(p.name << " rtol " << rtol << ": error " << o.error << ", steps "
                            << o.stats.solver_steps);
-      CHECK(o.error < 100 * rtol);  // the global error of a 2 s run: tens of rtol
+      CHECK(o.error < 100 * rtol);     // the global error of a 2 s run: tens of rtol
       CHECK(o.error < previous / 10);  // 100x tighter: clearly smaller
       CHECK(o.stats.solver_steps > previous_steps);
       previous = o.error;

@@ -47,10 +47,12 @@ TEST_CASE("the default solver logs all 8 thesis experiments within 0.5 % of CVOD
       const auto by_rule = test::plus(base, {"time.solver=~"});
       std::vector<Override> sets;
       for (const auto& s : by_rule) sets.push_back(parse_override(s));
-      const LoadedDiagram d = load_diagram_file(test::source_path(e.file), test::all_blocks(), sets);
+      const LoadedDiagram d =
+          load_diagram_file(test::source_path(e.file), test::all_blocks(), sets);
       INFO("default solver " << d.time.solver << " (" << d.time.solver_why << ")");
       const auto reference = test::run_file(
-          e.file, test::plus(base, {"time.solver=cvode-bdf", "time.rtol=1e-10", "time.atol=1e-12"}));
+          e.file,
+          test::plus(base, {"time.solver=cvode-bdf", "time.rtol=1e-10", "time.atol=1e-12"}));
       const auto chosen = test::run_file(e.file, by_rule);
       const test::LogDifference diff = test::largest_difference(reference.log, chosen.log);
       INFO(diff.column << " differs by " << diff.relative << " of its range");
