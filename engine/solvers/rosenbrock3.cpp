@@ -136,6 +136,15 @@ class Rosenbrock3 final : public Solver {
     after_reset_ = true;
   }
 
+  // Another trajectory's state: its Jacobian, LU and steps would make the
+  // restored run depend on what ran before; start as at the first interval.
+  void restart(double) override {
+    ++stats_->solver_restarts;
+    h_ = h_start_ = h_factored_ = h_last_ = 0.0;
+    jacobian_ok_ = fresh_ = rejected_ = after_reset_ = false;
+    failures_in_row_ = 0;
+  }
+
   void integrate(double t0, double t1, double span) override {
     double t = t0;
     if (h_ == 0.0) h_ = initial_step(t0, span);

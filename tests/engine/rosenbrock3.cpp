@@ -8,6 +8,8 @@
 #include <cmath>
 #include <functional>
 
+#include "engine/loader.hpp"
+#include "engine/simulator.hpp"
 #include "tests/support/sim_helpers.hpp"
 
 using aidrive::test::run_yaml;
@@ -188,4 +190,33 @@ TEST_CASE("rosenbrock3 honours time.max_step", "[engine][solver]") {
   const Outcome capped = solve(p, "rtol: 1.0e-3, atol: 1.0e-5, max_step: 0.001");
   CHECK(free.stats.solver_steps < 1000);
   CHECK(capped.stats.solver_steps >= 2000);  // 2 s at most 1 ms a step
+}
+
+TEST_CASE("under rosenbrock3 a restored state integrates alike whatever ran before",
+          "[engine][solver]") {
+  // A damped pendulum (its Jacobian moves with the angle) under a 10 Hz held
+  // controller: the step size, the Jacobian and the LU belong to the trajectory
+  // that formed them, so a restored snapshot starts afresh (Solver::restart).
+  auto d = aidrive::load_diagram_string(R"y(
+time: {duration: 1.0, solver: rosenbrock3}
+blocks:
+  pend: {type: expression, dx: ["x[1]", "-4 * sin(x[0]) - 0.5 * x[1] + u[0]"], x0: [1, 0], y: ["x[0]"]}
+  sample: {type: zoh, rate: 10}
+  control: {type: gain, k: -1}
+wires: [pend.y -> sample.in, sample.out -> control.in, control.out -> pend.u]
+)y",
+                                        aidrive::test::all_blocks());
+  aidrive::Simulator sim(*d.diagram, d.time);
+  sim.begin();
+  sim.advance(0.3);
+  const aidrive::Snapshot s = sim.snapshot();
+  sim.restore(s);
+  sim.advance(0.2);
+  const aidrive::Vector first = sim.state_vector();
+  sim.restore(s);
+  sim.advance(0.47);  // wander off: other steps, another Jacobian, then come back
+  sim.restore(s);
+  sim.advance(0.2);
+  CHECK((sim.state_vector() - first).cwiseAbs().maxCoeff() == 0.0);
+  sim.end();
 }
