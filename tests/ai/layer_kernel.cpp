@@ -51,7 +51,8 @@ Params random_layer(const LayerShape& s, std::mt19937& rng, bool sign_model, boo
 bool same_bits(const double* a, const double* b, int n, double& diff) {
   diff = 0;
   for (int i = 0; i < n; ++i) diff = std::max(diff, std::abs(a[i] - b[i]));
-  return std::memcmp(a, b, sizeof(double) * static_cast<std::size_t>(n)) == 0;
+  // An empty vector (n_v = 0: mu_v) may have no storage: memcmp must not see its null.
+  return n == 0 || std::memcmp(a, b, sizeof(double) * static_cast<std::size_t>(n)) == 0;
 }
 #define CHECK_SAME(a, b, n)                       \
   do {                                            \
