@@ -151,7 +151,7 @@ const SolverInfo& cvode_bdf_solver() {
   static const SolverInfo info{
       "cvode-bdf",
       "SUNDIALS CVODE, BDF (variable order 1-5), error control with time.rtol / time.atol; the "
-      "default",
+      "default where no discrete output drives continuous states",
       false,
       []() -> std::unique_ptr<Solver> { return std::make_unique<Cvode>(CV_BDF, "cvode-bdf"); }};
   return info;

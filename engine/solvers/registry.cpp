@@ -7,7 +7,8 @@
 #include "engine/solvers/solver.hpp"
 
 // Adding a solver: a new file under engine/solvers/ that defines
-// `const SolverInfo& <id>_solver()`, and one line here. The first is the default.
+// `const SolverInfo& <id>_solver()`, and one line here. Which one a diagram without
+// `time.solver` gets is default_solver's rule below.
 #define AIDRIVE_SOLVERS(X) \
   X(cvode_bdf)             \
   X(cvode_adams)           \
