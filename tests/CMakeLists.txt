@@ -25,6 +25,11 @@ function(aidrive_test_area area)
   if(sources)
     add_executable(test_${area} ${sources})
     target_compile_options(test_${area} PRIVATE ${AIDRIVE_WARNINGS})
+    if(AIDRIVE_SANITIZE)
+      # The tests' own TUs (Catch's assertion templates) compile a third faster at -O0;
+      # the libraries they test keep the tree's -O1, where the run time is spent.
+      target_compile_options(test_${area} PRIVATE -O0)
+    endif()
     target_link_libraries(test_${area} PRIVATE aidrive_test_main ${ARGN})
     add_dependencies(test_${area} aidrive)
     catch_discover_tests(test_${area} TEST_PREFIX "${area}: " WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

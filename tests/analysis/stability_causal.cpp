@@ -2,7 +2,9 @@
 // the hierarchical controller on the box, no sensor noise, the top's c and kappa_v
 // varied. The 500 Hz Euler loop diverged from kappa_v = 10 with c = 1 and from 80
 // with c = 0.1; continuous beliefs never did. The analysis must say so from the
-// operating point at rest, before the command step at 1 s.
+// operating point at rest, before the command step at 1 s. The whole thesis diagram,
+// analysed twice per case: not in the sanitized build (12-24 s each there), where
+// tests/analysis/stability.cpp runs the same analysis on small diagrams.
 #include <catch2/catch.hpp>
 
 #include "analysis/stability.hpp"
@@ -28,7 +30,7 @@ StabilityResult causal(double c, double kappa_v, bool continuous, double at = 0.
 
 }  // namespace
 
-TEST_CASE("the 500 Hz loop with c = 1 is stable at kappa_v = 9 and unstable at 10") {
+TEST_CASE("the 500 Hz loop with c = 1 is stable at kappa_v = 9 and unstable at 10", "[no-asan]") {
   const StabilityResult nine = causal(1, 9, false), ten = causal(1, 10, false);
   CHECK(nine.period == Approx(0.1));  // 20, 70, 500 Hz
   CHECK(nine.stable);
@@ -40,13 +42,13 @@ TEST_CASE("the 500 Hz loop with c = 1 is stable at kappa_v = 9 and unstable at 1
   CHECK(ten.fixed_point);
 }
 
-TEST_CASE("continuous beliefs with c = 1 are stable even at kappa_v = 1000") {
+TEST_CASE("continuous beliefs with c = 1 are stable even at kappa_v = 1000", "[no-asan]") {
   const StabilityResult r = causal(1, 1000, true);
   CHECK(r.period == Approx(0.1));  // the sensors and generalizers still sample at 20 and 70 Hz
   CHECK(r.stable);
 }
 
-TEST_CASE("the predicted growth rate of the kappa_v = 10 loop matches a long simulated run to 20 %") {
+TEST_CASE("the predicted growth rate of the kappa_v = 10 loop matches a long simulated run to 20 %", "[no-asan]") {
   const std::vector<Override> o{{"plant.on_box", "true"}, {"top.c", "1"}, {"top.kappa_v", "10"}};
   const std::string path = aidrive::test::source_path("diagrams/hierarchical.yaml");
   StabilityOptions opt;
