@@ -127,11 +127,11 @@ const std::set<std::string>& metric_kinds() {
   return k;
 }
 
+}  // namespace
+
 bool is_growth_rate(const std::string& kind) {
   return kind == "growth_rate" || kind == "growth_rate_without_neutral";
 }
-
-}  // namespace
 
 MetricSpec parse_metric(const YAML::Node& m, const std::string& file) {
   MetricSpec spec;

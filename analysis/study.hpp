@@ -43,6 +43,10 @@ struct MetricSpec {
   std::string where;
 };
 
+/// growth_rate or growth_rate_without_neutral: a metric of the whole diagram,
+/// linearised (aidrive stability), not of a logged signal.
+bool is_growth_rate(const std::string& kind);
+
 struct RunSpec {
   std::string name, diagram, group;
   std::vector<Override> overrides;

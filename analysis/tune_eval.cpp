@@ -89,7 +89,7 @@ std::vector<std::string> skipped_analyses(const TuneSpec& spec, const TuneStage&
   std::vector<std::string> skip;
   for (std::size_t i : stage_metrics(spec, st)) {
     const MetricSpec& m = spec.metrics[i];
-    if (m.kind != "growth_rate" && m.kind != "growth_rate_without_neutral") continue;
+    if (!is_growth_rate(m.kind)) continue;
     bool used = false;
     for (const auto& t : st.objective)
       used = used || (t.metric == m.name && on_scenario(t.scenarios));
