@@ -21,14 +21,13 @@ params:
   imu_rate: 70          # Hz (ch. 3.1)
 time:
   duration: 6.0
-  solver: cvode-bdf
-  rtol: 1.0e-6
-  atol: 1.0e-8
+  rtol: 1.0e-6          # no solver named: the default rule picks rosenbrock3 (a discrete
+  atol: 1.0e-8          # output drives the plant; `aidrive check` says so, docs/engine.md)
 blocks:
   cmd: {type: step, time: 1.0, before: [0, 0, 0], after: [0.2, 0, 0.4]}   # [v_x, v_y, omega]
   aic:
     type: layer
-    include: tuning/loop_500hz.yaml   # rate: 500, the thesis' Euler loop; tuning/loop_continuous.yaml: CVODE
+    include: tuning/loop_500hz.yaml   # rate: 500, the thesis' Euler loop; tuning/loop_continuous.yaml: continuous
     n_x: 3
     order: 3                 # the thesis' embedding order (ch. 9.1)
     tau: 0.1

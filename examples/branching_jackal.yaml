@@ -30,8 +30,7 @@ params:
   imu_rate: 70          # Hz (ch. 3.1)
 time:
   duration: 6.0
-  solver: cvode-bdf
-  rtol: 1.0e-6
+  rtol: 1.0e-6          # no solver named: rosenbrock3 by the default rule, as diagrams/hierarchical.yaml
   atol: 1.0e-8
 blocks:
   cmd: {type: step, time: 1.0, before: [0, 0, 0], after: [0.2, 0, 0.4]}   # [v_x, v_y, omega]

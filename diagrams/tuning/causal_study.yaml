@@ -35,15 +35,15 @@ runs:
   - {name: c0.1-kv70,  group: "c = 0.1: where the 500 Hz loop diverges", set: [top.c=0.1, top.kappa_v=70]}
   - {name: c0.1-kv80,  group: "c = 0.1: where the 500 Hz loop diverges", set: [top.c=0.1, top.kappa_v=80]}
   - {name: c0.1-kv100, group: "c = 0.1: where the 500 Hz loop diverges", set: [top.c=0.1, top.kappa_v=100]}
-  - {name: cvode-c1-kv1,    group: "continuous beliefs (CVODE), c = 1", set: [top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=1, top.kappa_v=1]}
-  - {name: cvode-c1-kv4,    group: "continuous beliefs (CVODE), c = 1", set: [top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=1, top.kappa_v=4]}
-  - {name: cvode-c1-kv12,   group: "continuous beliefs (CVODE), c = 1", set: [top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=1, top.kappa_v=12]}
-  - {name: cvode-c1-kv100,  group: "continuous beliefs (CVODE), c = 1", set: [top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=1, top.kappa_v=100]}
-  - {name: cvode-c1-kv1000, group: "continuous beliefs (CVODE), c = 1", set: [top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=1, top.kappa_v=1000]}
-  - {name: cvode-c0.1-kv4,    group: "continuous beliefs (CVODE), c = 0.1 and 0.05", set: [top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=0.1, top.kappa_v=4]}
-  - {name: cvode-c0.1-kv100,  group: "continuous beliefs (CVODE), c = 0.1 and 0.05", set: [top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=0.1, top.kappa_v=100]}
-  - {name: cvode-c0.1-kv1000, group: "continuous beliefs (CVODE), c = 0.1 and 0.05", set: [top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=0.1, top.kappa_v=1000]}
-  - {name: cvode-c0.05-kv20,  group: "continuous beliefs (CVODE), c = 0.1 and 0.05", set: [top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=0.05, top.kappa_v=20]}
+  - {name: cvode-c1-kv1,    group: "continuous beliefs (CVODE), c = 1", set: [time.solver=cvode-bdf, top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=1, top.kappa_v=1]}
+  - {name: cvode-c1-kv4,    group: "continuous beliefs (CVODE), c = 1", set: [time.solver=cvode-bdf, top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=1, top.kappa_v=4]}
+  - {name: cvode-c1-kv12,   group: "continuous beliefs (CVODE), c = 1", set: [time.solver=cvode-bdf, top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=1, top.kappa_v=12]}
+  - {name: cvode-c1-kv100,  group: "continuous beliefs (CVODE), c = 1", set: [time.solver=cvode-bdf, top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=1, top.kappa_v=100]}
+  - {name: cvode-c1-kv1000, group: "continuous beliefs (CVODE), c = 1", set: [time.solver=cvode-bdf, top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=1, top.kappa_v=1000]}
+  - {name: cvode-c0.1-kv4,    group: "continuous beliefs (CVODE), c = 0.1 and 0.05", set: [time.solver=cvode-bdf, top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=0.1, top.kappa_v=4]}
+  - {name: cvode-c0.1-kv100,  group: "continuous beliefs (CVODE), c = 0.1 and 0.05", set: [time.solver=cvode-bdf, top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=0.1, top.kappa_v=100]}
+  - {name: cvode-c0.1-kv1000, group: "continuous beliefs (CVODE), c = 0.1 and 0.05", set: [time.solver=cvode-bdf, top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=0.1, top.kappa_v=1000]}
+  - {name: cvode-c0.05-kv20,  group: "continuous beliefs (CVODE), c = 0.1 and 0.05", set: [time.solver=cvode-bdf, top.include=tuning/loop_continuous.yaml, bottom.include=tuning/loop_continuous.yaml, top.c=0.05, top.kappa_v=20]}
 compare:
   - {title: "causal state mu_v w_L (rad/s)", signals: ["top.mu_v[0]"], range: [-0.5, 1.5]}
   - {title: "causal state mu_v w_R (rad/s)", signals: ["top.mu_v[1]"], range: [-0.5, 4]}

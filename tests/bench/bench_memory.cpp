@@ -1,5 +1,5 @@
 // Memory over a long run: one simulated hour of the shipped hierarchical
-// controller (diagrams/hierarchical.yaml as it is: CVODE, the 500 Hz loop,
+// controller (diagrams/hierarchical.yaml as it is: rosenbrock3, the 500 Hz loop,
 // sensor noise; its CSV log of every logged signal at 10 Hz, not the diagram's
 // 500 Hz, which would write 1.7 GB, to a temporary file). The peak
 // resident set (VmHWM) is read once per simulated minute; it must stay flat
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
 
   fmt::print("## Memory: one simulated hour of the hierarchical controller (bench_memory)\n\n");
   fmt::print(
-      "diagrams/hierarchical.yaml as shipped (CVODE BDF, the 500 Hz loop, sensor noise), {:.0f} s "
+      "diagrams/hierarchical.yaml as shipped (the default rule's rosenbrock3, the 500 Hz loop, sensor noise), {:.0f} s "
       "simulated in {:.0f} s wall, its CSV log (the diagram's signals at {:g} Hz, {:.1f} MB) "
       "written to a temporary file. Peak resident set (VmHWM) sampled at every simulated minute; "
       "{} sample hits, {} solver restarts.\n\n",

@@ -34,7 +34,8 @@ TEST_CASE("arkode at rtol 1e-8 matches CVODE at rtol 1e-10 on both thesis contro
     INFO(c.file << (c.loop.empty() ? ", 500 Hz loop" : ", continuous beliefs"));
     auto base = quiet;
     base.insert(base.end(), c.loop.begin(), c.loop.end());
-    const auto reference = test::run_file(c.file, plus(base, {"time.rtol=1e-10"}));
+    const auto reference =
+        test::run_file(c.file, plus(base, {"time.solver=cvode-bdf", "time.rtol=1e-10"}));
     const auto arkode = test::run_file(c.file, plus(base, {"time.solver=arkode", "time.rtol=1e-8"}));
     CHECK(arkode.stats.solver_steps > 0);
     CHECK(arkode.stats.solver_restarts > 0);  // it was reset at the hits (or the step event)

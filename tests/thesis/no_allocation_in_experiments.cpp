@@ -21,8 +21,8 @@ TEST_CASE("the thesis experiments allocate nothing on the heap after start-up",
   };
   for (const Case& c : {Case{"diagrams/hierarchical.yaml", {"top", "bottom"}},
                         Case{"diagrams/nonhierarchical.yaml", {"aic"}}}) {
-    for (const char* loop : {"500hz", "500hz-rosenbrock2", "500hz-arkode", "500hz-rosenbrock3",
-                             "continuous", "continuous-rosenbrock3"}) {
+    for (const char* loop : {"500hz-cvode", "500hz-rosenbrock2", "500hz-arkode",
+                             "500hz-rosenbrock3", "continuous-cvode", "continuous-rosenbrock3"}) {
       INFO(c.file << ", loop " << loop);
       std::vector<Override> sets = {parse_override("cmd.after=[0,0,0.4]")};
       const bool continuous = std::string(loop).starts_with("continuous");
@@ -34,6 +34,8 @@ TEST_CASE("the thesis experiments allocate nothing on the heap after start-up",
         sets.push_back(parse_override("time.solver=rosenbrock2"));
         sets.push_back(parse_override("time.step=0.0005"));
       }
+      if (std::string(loop).ends_with("-cvode"))
+        sets.push_back(parse_override("time.solver=cvode-bdf"));
       if (std::string(loop) == "500hz-arkode") sets.push_back(parse_override("time.solver=arkode"));
       if (std::string(loop).ends_with("-rosenbrock3"))
         sets.push_back(parse_override("time.solver=rosenbrock3"));

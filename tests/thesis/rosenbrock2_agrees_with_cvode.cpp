@@ -29,7 +29,7 @@ TEST_CASE("rosenbrock2 at 0.5 ms reproduces the CVODE logs of both thesis contro
           "[thesis][solver]") {
   for (const char* file : {"diagrams/hierarchical.yaml", "diagrams/nonhierarchical.yaml"}) {
     INFO(file);
-    const auto cvode = run_file(file, {});
+    const auto cvode = run_file(file, {"time.solver=cvode-bdf"});
     const auto rosenbrock2 = run_file(file, {"time.solver=rosenbrock2", "time.step=0.0005"});
     CHECK(cvode.stats.solver_restarts > 2000);  // CVODE restarts at every 500 Hz hit or more
     CHECK(rosenbrock2.stats.solver_restarts == 0);
@@ -68,7 +68,7 @@ TEST_CASE(
   for (const Case& c : {Case{"diagrams/nonhierarchical.yaml", {"aic.rate=~"}, 0.005},
                         Case{"diagrams/hierarchical.yaml", continuous_beliefs, 0.08}}) {
     INFO(c.file);
-    const auto cvode = run_file(c.file, c.continuous);
+    const auto cvode = run_file(c.file, plus(c.continuous, {"time.solver=cvode-bdf"}));
     const auto rosenbrock2 = run_file(c.file, plus(c.continuous, rosenbrock2_at_half_ms));
     CHECK(rosenbrock2.stats.solver_restarts == 0);
     const LogDifference d = largest_difference(cvode.log, rosenbrock2.log);
@@ -92,7 +92,8 @@ TEST_CASE(
       plus(continuous_beliefs, {"plant.encoder_noise=0", "plant.gyro_noise=0",
                                 "plant.accel_noise=0", "cmd.time=0.05", "time.duration=0.3"});
   const auto file = "diagrams/hierarchical.yaml";
-  const auto reference = run_file(file, plus(base, {"time.rtol=1e-10", "time.atol=1e-12"}));
+  const auto reference =
+      run_file(file, plus(base, {"time.solver=cvode-bdf", "time.rtol=1e-10", "time.atol=1e-12"}));
   std::vector<double> errors;
   for (double h : {6.25e-5, 3.125e-5, 1.5625e-5}) {
     const auto rosenbrock2 =
