@@ -66,7 +66,8 @@ WheelContact::WheelContact(const Params& p)
       stribeck_velocity_(pair(p, "stribeck_velocity")),
       stribeck_exponent_(p.number("stribeck_exponent")),
       damping_velocity_(p.number("damping_velocity")),
-      on_box_(p.boolean("on_box", false)) {
+      on_box_(p.boolean("on_box", false)),
+      damped_((sigma1_.array() > 0).any() || (sigma2_.array() > 0).any()) {
   const int k = static_cast<int>(positions_.rows());
   p.require(positions_.cols() == 2 && k > 0, "wheel_positions", "expected rows of [x, y]");
   Eigen::VectorXd sides = p.vector("wheel_sides");
@@ -113,6 +114,7 @@ WheelContact::WheelContact(const Params& p)
     p.require(sum_y2 > 0, "com_height", "needs wheels off the centre line (y != 0)");
     transfer_ = mass * height / sum_y2;
   }
+  zdot_ = Eigen::VectorXd::Zero(2 * k);
   add_input("wheel_speed", sides_count_);
   add_input("twist", 3);
   add_output("wrench", 3);
@@ -124,8 +126,7 @@ void WheelContact::configure(const std::vector<int>&, const std::vector<int>&) {
 
 bool WheelContact::feedthrough(int out, int) const {
   // The forces see the slip through sigma1 z' and sigma2 s; the stored energy does not.
-  const bool damped = (sigma1_.array() > 0).any() || (sigma2_.array() > 0).any();
-  return out != kEnergy && !on_box_ && damped;
+  return out != kEnergy && !on_box_ && damped_;
 }
 
 WheelContact::Patch WheelContact::patch(const Context& c, int i) const {
@@ -237,6 +238,7 @@ void WheelContact::output(const Context& c, std::span<Vector> y) {
     energy += 0.5 * sigma0_.dot(z.cwiseProduct(z));
     if (on_box_) continue;
     const Patch pt = patch(c, i);
+    zdot_.segment<2>(2 * i) = pt.zdot;  // for derivatives()
     y[kWrench][0] += pt.force[0];
     y[kWrench][1] += pt.force[1];
     y[kWrench][2] +=
@@ -246,9 +248,23 @@ void WheelContact::output(const Context& c, std::span<Vector> y) {
   y[kEnergy][0] = energy;
 }
 
+// z' of every wheel. patch() reads the state and both inputs, wheel_speed and twist. The
+// engine calls output() before derivatives() with the same t and state, but it guarantees
+// only the feedthrough inputs complete at output() (engine/block.hpp, "Ordering
+// guarantee"): a non-feedthrough input may be written by a block later in the order, after
+// this output() and before this derivatives(). So the z' that output() kept is reused only
+// where both inputs are feedthrough (damped and on the ground, feedthrough()): then they
+// were complete at output() and nothing changes them before derivatives(), and the kept z'
+// is the very same computation at the same state and inputs (bit-identical). Undamped,
+// the inputs may have changed since output(): z' is computed again from the current ones.
+// On the box there is no contact and z' is zero.
 void WheelContact::derivatives(const Context& c, VecMap dxc) {
   if (on_box_) {
     dxc.setZero();
+    return;
+  }
+  if (damped_) {
+    dxc = zdot_;
     return;
   }
   for (int i = 0; i < wheels(); ++i) dxc.segment<2>(2 * i) = patch(c, i).zdot;

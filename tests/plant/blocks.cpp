@@ -110,13 +110,13 @@ TEST_CASE("wheel_contact: steady sliding lies on the friction ellipse and oppose
   const Eigen::Vector2d sigma0(1e5, 2e5);
   // Put the bristles of wheel 0 at their steady state z_j = N mu_j^2 s_j / (sigma0_j |M s|).
   for (int j = 0; j < 2; ++j) c.xc[j] = N * mu[j] * mu[j] * s[j] / (sigma0[j] * ms);
+  c.output();  // the engine's order: output() first (engine/block.hpp)
   const Vector& dz = c.derivatives();
   CHECK(dz[0] == Approx(0).margin(1e-9));
   CHECK(dz[1] == Approx(0).margin(1e-9));
   // Wheel 1's bristles are relaxed and its slip is (0.2 - 0.2, 0.1): they deflect along it.
   CHECK(dz[2] == Approx(0.0).margin(1e-12));
   CHECK(dz[3] == Approx(0.1));
-  c.output();
   const Eigen::Vector2d f(-N * mu[0] * mu[0] * s[0] / ms, -N * mu[1] * mu[1] * s[1] / ms);
   CHECK(std::pow(f[0] / mu[0], 2) + std::pow(f[1] / mu[1], 2) == Approx(N * N));  // on the ellipse
   CHECK(f.dot(s) < 0);                                                            // dissipates
@@ -136,8 +136,8 @@ TEST_CASE("wheel_contact: near zero slip the bristles hold up to the static fric
   c.inputs[0] << -1e-4, 0.0;
   const double s = 1e-5, N = 40, mu_s = 0.7;
   c.xc[0] = N * mu_s * mu_s * s / (1e5 * mu_s * s);
-  CHECK(c.derivatives()[0] == Approx(0).margin(1e-9));
   c.output();
+  CHECK(c.derivatives()[0] == Approx(0).margin(1e-9));
   CHECK(-c.outputs[0][0] == Approx(mu_s * N).epsilon(1e-3));
 }
 
@@ -149,6 +149,76 @@ TEST_CASE("wheel_contact: on the box there is no ground force", "[plant]") {
   CHECK(c.outputs[0].isZero());
   CHECK(c.outputs[1].isZero());
   CHECK(c.derivatives().isZero());
+}
+
+namespace {
+// z' with relaxed bristles (z = 0) is the slip itself: s = (v_x - omega y - r w, v_y + omega x)
+// of the two wheels of contact_params() (x = +-0.1, y = +-0.2, r = 0.1, sides 0 and 1).
+Vector relaxed_zdot(const Vector& w, const Vector& twist) {
+  Vector s(4);
+  s << twist[0] - 0.2 * twist[2] - 0.1 * w[0], twist[1] + 0.1 * twist[2],
+      twist[0] + 0.2 * twist[2] - 0.1 * w[1], twist[1] - 0.1 * twist[2];
+  return s;
+}
+
+// output() then derivatives() at (xc, w, twist), as the engine calls them.
+Vector zdot_after_output(BlockHarness& c, const Vector& xc, const Vector& w, const Vector& twist) {
+  c.xc = xc;
+  c.inputs[0] = w;
+  c.inputs[1] = twist;
+  c.output();
+  return c.derivatives();
+}
+}  // namespace
+
+TEST_CASE("wheel_contact: damped, derivatives() after output() are those of the current state",
+          "[plant]") {
+  // Damped on the ground the inputs are feedthrough, complete at output(): derivatives() may
+  // reuse the z' that output() computed. A block with a history must still give exactly what a
+  // fresh block gives at the same state and inputs, called the same way.
+  BlockHarness used(std::make_unique<WheelContact>(contact_params()), {2, 3});
+  REQUIRE(used.block->feedthrough(0, 1));
+  Vector x1(4), w1(2), v1(3), x2(4), w2(2), v2(3);
+  x1 << 1e-5, -2e-5, 3e-5, 1e-5;
+  w1 << 2.0, 1.5;
+  v1 << 0.2, 0.01, 0.3;
+  x2 << -4e-5, 1e-5, 2e-5, -3e-5;
+  w2 << 1.0, 3.0;
+  v2 << 0.25, -0.02, -0.4;
+  zdot_after_output(used, x1, w1, v1);
+  const Vector again = zdot_after_output(used, x2, w2, v2);
+  BlockHarness fresh(std::make_unique<WheelContact>(contact_params()), {2, 3});
+  const Vector expected = zdot_after_output(fresh, x2, w2, v2);
+  CHECK((again.array() == expected.array()).all());
+  CHECK_FALSE(again.isApprox(zdot_after_output(fresh, x1, w1, v1)));
+  // And both are the model's: relaxed bristles deflect at the slip.
+  const Vector relaxed = zdot_after_output(used, Vector::Zero(4), w1, v1);
+  CHECK(relaxed.isApprox(relaxed_zdot(w1, v1), 1e-14));
+}
+
+TEST_CASE("wheel_contact: undamped, derivatives() see inputs that changed after output()",
+          "[plant]") {
+  // Undamped (sigma1 = sigma2 = 0) no output is feedthrough: the engine may run this
+  // output() before the blocks that write wheel_speed and twist, and derivatives() after,
+  // so derivatives() must read the inputs as they are then.
+  Params p = contact_params();
+  p.set("bristle_damping", vec({0, 0}));
+  BlockHarness c(std::make_unique<WheelContact>(p), {2, 3});
+  REQUIRE_FALSE(c.block->feedthrough(0, 0));
+  REQUIRE_FALSE(c.block->feedthrough(0, 1));
+  Vector w1(2), v1(3), w2(2), v2(3);
+  w1 << 2.0, 1.5;
+  v1 << 0.2, 0.01, 0.3;
+  w2 << 1.0, 3.0;
+  v2 << 0.25, -0.02, -0.4;
+  zdot_after_output(c, Vector::Zero(4), w1, v1);
+  c.inputs[0] = w2;  // written after output(), before derivatives()
+  c.inputs[1] = v2;
+  const Vector dz = c.derivatives();
+  CHECK(dz.isApprox(relaxed_zdot(w2, v2), 1e-14));
+  BlockHarness fresh(std::make_unique<WheelContact>(p), {2, 3});
+  const Vector expected = zdot_after_output(fresh, Vector::Zero(4), w2, v2);
+  CHECK((dz.array() == expected.array()).all());
 }
 
 TEST_CASE("wheel_contact: bad friction parameters are rejected", "[plant]") {
@@ -400,9 +470,9 @@ TEST_CASE("wheel_contact: in a left turn the load transfer presses the right whe
   }
   // Steady exactly at the transferred loads (28 N left, 52 N right), not at the static 40 N.
   CHECK(transfer == Approx(12.0));
+  c.output();
   const Vector& dz = c.derivatives();
   for (int k = 0; k < 4; ++k) CHECK(dz[k] == Approx(0).margin(1e-9));
-  c.output();
   // The wrench's F_y is the sum of -N mu_y^2 s_y / |M s|: the right wheel's share is 52/28 of
   // what it would be at the left wheel's load.
   double fy = 0;
