@@ -67,7 +67,8 @@ WheelContact::WheelContact(const Params& p)
       stribeck_exponent_(p.number("stribeck_exponent")),
       damping_velocity_(p.number("damping_velocity")),
       on_box_(p.boolean("on_box", false)),
-      damped_((sigma1_.array() > 0).any() || (sigma2_.array() > 0).any()) {
+      damped_((sigma1_.array() > 0).any() || (sigma2_.array() > 0).any()),
+      same_stribeck_(stribeck_velocity_[0] == stribeck_velocity_[1]) {
   const int k = static_cast<int>(positions_.rows());
   p.require(positions_.cols() == 2 && k > 0, "wheel_positions", "expected rows of [x, y]");
   Eigen::VectorXd sides = p.vector("wheel_sides");
@@ -137,8 +138,7 @@ WheelContact::Patch WheelContact::patch(const Context& c, int i) const {
   out.slip = {twist[0] - twist[2] * y - radius_ * w[sides_[i]], twist[1] + twist[2] * x};
   const Eigen::Vector2d z = c.xc.segment<2>(2 * i);
   const double speed = out.slip.norm();
-  Eigen::Vector2d mu;  // mu_j(|s|)
-  for (int j = 0; j < 2; ++j) mu[j] = mu_k_[j] + (mu_s_[j] - mu_k_[j]) * stribeck(speed, j);
+  const Eigen::Vector2d mu = friction_coefficients(speed);
   const double m_slip = mu.cwiseProduct(out.slip).norm();  // |M s|
   const double load = normal_load(c, i);
   const double q = speed / damping_velocity_;
@@ -156,6 +156,14 @@ double WheelContact::stribeck(double speed, int j) const {
   const double u = speed / stribeck_velocity_[j];
   // exp(-u^delta), the usual Gaussian shape without pow()
   return std::exp(stribeck_exponent_ == 2.0 ? -u * u : -std::pow(u, stribeck_exponent_));
+}
+
+// mu_j(|s|) = mu_kj + (mu_sj - mu_kj) exp(-(|s|/v_sj)^delta); with the same v_s on both axes
+// their Stribeck curves are the same number, computed once.
+Eigen::Vector2d WheelContact::friction_coefficients(double speed) const {
+  const double st0 = stribeck(speed, 0);
+  const double st1 = same_stribeck_ ? st0 : stribeck(speed, 1);
+  return {mu_k_[0] + (mu_s_[0] - mu_k_[0]) * st0, mu_k_[1] + (mu_s_[1] - mu_k_[1]) * st1};
 }
 
 // N_i = N0_i - (m h / sum y^2) a_y y_i with a_y = omega v_x, at least 5 % of N0_i.

@@ -67,6 +67,8 @@ class WheelContact : public Block {
   PatchPartials patch_partials(const Context& c, int i) const;
   /// exp(-(|s| / v_sj)^delta) of axis j.
   double stribeck(double speed, int j) const;
+  /// mu_j(|s|) of both axes: one exp() when both have the same v_s (the usual one number).
+  Eigen::Vector2d friction_coefficients(double speed) const;
   /// N_i with the lateral load transfer, and its partial derivatives in the twist.
   double normal_load(const Context& c, int i) const;
   Eigen::RowVector3d normal_load_partials(const Context& c, int i) const;
@@ -81,6 +83,7 @@ class WheelContact : public Block {
   double transfer_ = 0.0;  ///< m h / sum_k y_k^2 of the lateral load transfer (0: none)
   bool on_box_;
   bool damped_;  ///< sigma1 or sigma2 > 0: the forces feed the slip through (feedthrough())
+  bool same_stribeck_;  ///< v_s the same on both axes: one Stribeck curve
   int sides_count_ = 0;
   /// z' of every wheel as the last output() computed it (2k, sized at construction), which
   /// derivatives() reuses where the inputs are feedthrough (wheel_contact.cpp).
