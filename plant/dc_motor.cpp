@@ -58,8 +58,11 @@ void DcMotor::configure(const std::vector<int>& in, const std::vector<int>& out)
 }
 
 void DcMotor::output(const Context& c, std::span<Vector> y) {
-  y[kTorque] = (k_ * gear_ratio_) * c.xc;  // tau = k N i
-  y[kCurrent] = c.xc;
+  double *torque = y[kTorque].data(), *current = y[kCurrent].data();
+  for (int j = 0; j < n_; ++j) {  // element by element: n (2) is too small for Eigen's set-up
+    torque[j] = (k_ * gear_ratio_) * c.xc[j];  // tau = k N i
+    current[j] = c.xc[j];
+  }
   y[kEnergy][0] = 0.5 * inductance_ * c.xc.squaredNorm();
 }
 

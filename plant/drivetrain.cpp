@@ -94,11 +94,18 @@ double Drivetrain::friction_level_slope(double w) const {
 }
 
 // State layout: [w_1 (n), w_2 (n), phi (n), theta (n)].
+// Element by element: n is the number of sides (2 on the Jackal), too few for Eigen's
+// dynamic-size assignments to pay for their set-up (this runs in every RHS evaluation).
 void Drivetrain::output(const Context& c, std::span<Vector> y) {
-  y[kMotorSpeed] = c.xc.segment(0, n_);
-  y[kMotorAngle] = c.xc.segment(3 * n_, n_) + c.xc.segment(2 * n_, n_);
-  y[kSpeed] = c.xc.segment(n_, n_);
-  y[kAngle] = c.xc.segment(3 * n_, n_);
+  double *motor_speed = y[kMotorSpeed].data(), *motor_angle = y[kMotorAngle].data();
+  double *speed = y[kSpeed].data(), *angle = y[kAngle].data();
+  for (int j = 0; j < n_; ++j) {
+    const double theta = c.xc[3 * n_ + j];
+    motor_speed[j] = c.xc[j];                   // w_1
+    motor_angle[j] = theta + c.xc[2 * n_ + j];  // theta + phi
+    speed[j] = c.xc[n_ + j];                    // w_2
+    angle[j] = theta;
+  }
   y[kEnergy][0] = 0.5 * (motor_inertia_ * c.xc.segment(0, n_).squaredNorm() +
                          wheel_inertia_ * c.xc.segment(n_, n_).squaredNorm() +
                          stiffness_ * c.xc.segment(2 * n_, n_).squaredNorm());
