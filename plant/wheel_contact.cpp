@@ -152,7 +152,7 @@ WheelContact::Patch WheelContact::patch(const Context& c, int i) const {
   return out;
 }
 
-double WheelContact::stribeck(double speed, int j) const {
+inline double WheelContact::stribeck(double speed, int j) const {
   const double u = speed / stribeck_velocity_[j];
   // exp(-u^delta), the usual Gaussian shape without pow()
   return std::exp(stribeck_exponent_ == 2.0 ? -u * u : -std::pow(u, stribeck_exponent_));
@@ -160,14 +160,14 @@ double WheelContact::stribeck(double speed, int j) const {
 
 // mu_j(|s|) = mu_kj + (mu_sj - mu_kj) exp(-(|s|/v_sj)^delta); with the same v_s on both axes
 // their Stribeck curves are the same number, computed once.
-Eigen::Vector2d WheelContact::friction_coefficients(double speed) const {
+inline Eigen::Vector2d WheelContact::friction_coefficients(double speed) const {
   const double st0 = stribeck(speed, 0);
   const double st1 = same_stribeck_ ? st0 : stribeck(speed, 1);
   return {mu_k_[0] + (mu_s_[0] - mu_k_[0]) * st0, mu_k_[1] + (mu_s_[1] - mu_k_[1]) * st1};
 }
 
 // N_i = N0_i - (m h / sum y^2) a_y y_i with a_y = omega v_x, at least 5 % of N0_i.
-double WheelContact::normal_load(const Context& c, int i) const {
+inline double WheelContact::normal_load(const Context& c, int i) const {
   if (transfer_ == 0.0) return normal_[i];
   const Vector& twist = c.u(kTwist);
   const double n = normal_[i] - transfer_ * twist[2] * twist[0] * positions_(i, 1);

@@ -65,12 +65,14 @@ class WheelContact : public Block {
     Eigen::Vector2d zdot_n, force_n;  ///< in the normal load N_i
   };
   PatchPartials patch_partials(const Context& c, int i) const;
+  // The small helpers of patch() are inline (defined in wheel_contact.cpp, their only user):
+  // not inlined, their calls cost as much as their arithmetic in every RHS evaluation.
   /// exp(-(|s| / v_sj)^delta) of axis j.
-  double stribeck(double speed, int j) const;
+  inline double stribeck(double speed, int j) const;
   /// mu_j(|s|) of both axes: one exp() when both have the same v_s (the usual one number).
-  Eigen::Vector2d friction_coefficients(double speed) const;
+  inline Eigen::Vector2d friction_coefficients(double speed) const;
   /// N_i with the lateral load transfer, and its partial derivatives in the twist.
-  double normal_load(const Context& c, int i) const;
+  inline double normal_load(const Context& c, int i) const;
   Eigen::RowVector3d normal_load_partials(const Context& c, int i) const;
 
   std::string name_;
