@@ -84,7 +84,7 @@ class WheelContact : public Block {
   double stribeck_exponent_, damping_velocity_;
   double transfer_ = 0.0;  ///< m h / sum_k y_k^2 of the lateral load transfer (0: none)
   bool on_box_;
-  bool damped_;  ///< sigma1 or sigma2 > 0: the forces feed the slip through (feedthrough())
+  bool damped_;         ///< sigma1 or sigma2 > 0: the forces feed the slip through (feedthrough())
   bool same_stribeck_;  ///< v_s the same on both axes: one Stribeck curve
   int sides_count_ = 0;
   /// z' of every wheel as the last output() computed it (2k, sized at construction), which
