@@ -264,8 +264,9 @@ void WheelContact::output(const Context& c, std::span<Vector> y) {
 // where both inputs are feedthrough (damped and on the ground, feedthrough()): then they
 // were complete at output() and nothing changes them before derivatives(), and the kept z'
 // is the very same computation at the same state and inputs (bit-identical). Undamped,
-// the inputs may have changed since output(): z' is computed again from the current ones.
-// On the box there is no contact and z' is zero.
+// the inputs may have changed since output() (in the undamped jackal_sim they do: reusing
+// there changes its log): z' is computed again from the current ones. On the box there is
+// no contact and z' is zero.
 void WheelContact::derivatives(const Context& c, VecMap dxc) {
   if (on_box_) {
     dxc.setZero();
