@@ -66,7 +66,9 @@ WheelContact::WheelContact(const Params& p)
       stribeck_velocity_(pair(p, "stribeck_velocity")),
       stribeck_exponent_(p.number("stribeck_exponent")),
       damping_velocity_(p.number("damping_velocity")),
-      on_box_(p.boolean("on_box", false)) {
+      on_box_(p.boolean("on_box", false)),
+      damped_((sigma1_.array() > 0).any() || (sigma2_.array() > 0).any()),
+      same_stribeck_(stribeck_velocity_[0] == stribeck_velocity_[1]) {
   const int k = static_cast<int>(positions_.rows());
   p.require(positions_.cols() == 2 && k > 0, "wheel_positions", "expected rows of [x, y]");
   Eigen::VectorXd sides = p.vector("wheel_sides");
@@ -113,6 +115,7 @@ WheelContact::WheelContact(const Params& p)
     p.require(sum_y2 > 0, "com_height", "needs wheels off the centre line (y != 0)");
     transfer_ = mass * height / sum_y2;
   }
+  zdot_ = Eigen::VectorXd::Zero(2 * k);
   add_input("wheel_speed", sides_count_);
   add_input("twist", 3);
   add_output("wrench", 3);
@@ -124,8 +127,7 @@ void WheelContact::configure(const std::vector<int>&, const std::vector<int>&) {
 
 bool WheelContact::feedthrough(int out, int) const {
   // The forces see the slip through sigma1 z' and sigma2 s; the stored energy does not.
-  const bool damped = (sigma1_.array() > 0).any() || (sigma2_.array() > 0).any();
-  return out != kEnergy && !on_box_ && damped;
+  return out != kEnergy && !on_box_ && damped_;
 }
 
 WheelContact::Patch WheelContact::patch(const Context& c, int i) const {
@@ -136,8 +138,7 @@ WheelContact::Patch WheelContact::patch(const Context& c, int i) const {
   out.slip = {twist[0] - twist[2] * y - radius_ * w[sides_[i]], twist[1] + twist[2] * x};
   const Eigen::Vector2d z = c.xc.segment<2>(2 * i);
   const double speed = out.slip.norm();
-  Eigen::Vector2d mu;  // mu_j(|s|)
-  for (int j = 0; j < 2; ++j) mu[j] = mu_k_[j] + (mu_s_[j] - mu_k_[j]) * stribeck(speed, j);
+  const Eigen::Vector2d mu = friction_coefficients(speed);
   const double m_slip = mu.cwiseProduct(out.slip).norm();  // |M s|
   const double load = normal_load(c, i);
   const double q = speed / damping_velocity_;
@@ -151,14 +152,22 @@ WheelContact::Patch WheelContact::patch(const Context& c, int i) const {
   return out;
 }
 
-double WheelContact::stribeck(double speed, int j) const {
+inline double WheelContact::stribeck(double speed, int j) const {
   const double u = speed / stribeck_velocity_[j];
   // exp(-u^delta), the usual Gaussian shape without pow()
   return std::exp(stribeck_exponent_ == 2.0 ? -u * u : -std::pow(u, stribeck_exponent_));
 }
 
+// mu_j(|s|) = mu_kj + (mu_sj - mu_kj) exp(-(|s|/v_sj)^delta); with the same v_s on both axes
+// their Stribeck curves are the same number, computed once.
+inline Eigen::Vector2d WheelContact::friction_coefficients(double speed) const {
+  const double st0 = stribeck(speed, 0);
+  const double st1 = same_stribeck_ ? st0 : stribeck(speed, 1);
+  return {mu_k_[0] + (mu_s_[0] - mu_k_[0]) * st0, mu_k_[1] + (mu_s_[1] - mu_k_[1]) * st1};
+}
+
 // N_i = N0_i - (m h / sum y^2) a_y y_i with a_y = omega v_x, at least 5 % of N0_i.
-double WheelContact::normal_load(const Context& c, int i) const {
+inline double WheelContact::normal_load(const Context& c, int i) const {
   if (transfer_ == 0.0) return normal_[i];
   const Vector& twist = c.u(kTwist);
   const double n = normal_[i] - transfer_ * twist[2] * twist[0] * positions_(i, 1);
@@ -237,6 +246,7 @@ void WheelContact::output(const Context& c, std::span<Vector> y) {
     energy += 0.5 * sigma0_.dot(z.cwiseProduct(z));
     if (on_box_) continue;
     const Patch pt = patch(c, i);
+    zdot_.segment<2>(2 * i) = pt.zdot;  // for derivatives()
     y[kWrench][0] += pt.force[0];
     y[kWrench][1] += pt.force[1];
     y[kWrench][2] +=
@@ -246,9 +256,24 @@ void WheelContact::output(const Context& c, std::span<Vector> y) {
   y[kEnergy][0] = energy;
 }
 
+// z' of every wheel. patch() reads the state and both inputs, wheel_speed and twist. The
+// engine calls output() before derivatives() with the same t and state, but it guarantees
+// only the feedthrough inputs complete at output() (engine/block.hpp, "Ordering
+// guarantee"): a non-feedthrough input may be written by a block later in the order, after
+// this output() and before this derivatives(). So the z' that output() kept is reused only
+// where both inputs are feedthrough (damped and on the ground, feedthrough()): then they
+// were complete at output() and nothing changes them before derivatives(), and the kept z'
+// is the very same computation at the same state and inputs (bit-identical). Undamped,
+// the inputs may have changed since output() (in the undamped jackal_sim they do: reusing
+// there changes its log): z' is computed again from the current ones. On the box there is
+// no contact and z' is zero.
 void WheelContact::derivatives(const Context& c, VecMap dxc) {
   if (on_box_) {
     dxc.setZero();
+    return;
+  }
+  if (damped_) {
+    dxc = zdot_;
     return;
   }
   for (int i = 0; i < wheels(); ++i) dxc.segment<2>(2 * i) = patch(c, i).zdot;
