@@ -1,5 +1,6 @@
 #include "engine/csv_log.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -54,13 +55,25 @@ void CsvLog::header(const std::vector<std::string>& columns) {
   std::fputc('\n', file_);
 }
 
+namespace {
+// fmt's default double format is the shortest text that reads back to the
+// same double, so the log loses nothing. Compiled ({} parsed once, at compile
+// time) into a stack buffer: formatting through a string's back_inserter
+// parsed the format and grew fmt's buffer per number, a quarter of a run
+// that logs 51 signals at 500 Hz.
+void append_number(std::string& line, double v) {
+  char text[32];  // the longest shortest double, -2.2250738585072014e-308, is 24
+  line.append(text, fmt::format_to(text, FMT_COMPILE("{}"), v));
+}
+}  // namespace
+
 void CsvLog::row(double t, const std::vector<double>& values) {
-  // fmt's default double format is the shortest text that reads back to the
-  // same double, so the log loses nothing.
-  line_.clear();
-  auto out = std::back_inserter(line_);
-  fmt::format_to(out, "{}", t);
-  for (double v : values) fmt::format_to(out, ",{}", v);
+  line_.clear();  // keeps its capacity: no allocation after the first rows
+  append_number(line_, t);
+  for (double v : values) {
+    line_ += ',';
+    append_number(line_, v);
+  }
   line_ += '\n';
   std::fwrite(line_.data(), 1, line_.size(), file_);
 }

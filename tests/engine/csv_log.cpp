@@ -1,7 +1,15 @@
 // The CSV log reads back to the same doubles it wrote (docs/engine.md: a log loses nothing).
-#include <catch2/catch.hpp>
+#include <fmt/format.h>
 
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -35,6 +43,39 @@ TEST_CASE("a CSV log reads back every double it wrote, subnormal ones included",
     CAPTURE(name);
     CHECK(back.column(name).at(0) == values[i]);
   }
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("a CSV log writes every number as fmt's shortest round-trip text, the longest too",
+          "[engine][log]") {
+  // The text of a log is part of its record (a rerun compares logs byte for byte):
+  // any faster formatting must write exactly what fmt's "{}" writes, e.g. 100000
+  // and not 1e+05 (std::to_chars' shortest), and have room for 24 characters.
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("aidrive_csv_text_" + std::to_string(getpid()) + ".csv"))
+                               .string();
+  std::vector<double> values = {100000.0, 1e16, 1e-5, 1e-4, 123456789012345680.0, -0.0, 3.0,
+                                -2.2250738585072014e-308, -1.7976931348623157e308,
+                                std::numeric_limits<double>::quiet_NaN(),
+                                std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity()};
+  std::mt19937_64 bits(20261215);
+  for (int i = 0; i < 2000; ++i) {  // arbitrary bit patterns: every exponent, some NaNs
+    const std::uint64_t b = bits();
+    double v;
+    std::memcpy(&v, &b, sizeof v);
+    values.push_back(v);
+  }
+  std::string expected = fmt::format("{}", 0.25);
+  for (double v : values) expected += fmt::format(",{}", v);
+  {
+    CsvLog log(path);
+    log.row(0.25, values);
+  }
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  CHECK(text.str() == expected + "\n");
   std::filesystem::remove(path);
 }
 
