@@ -26,8 +26,10 @@
 // The LU goes through the engine's Eigen block-triangular solver. T is the
 // diagram's Jacobian, formed at the first step and after a rejected step only:
 // kept across accepted steps and hits (one-step: a reset loses nothing; it
-// starts with the step that suited the start of the last interval, as a jump at
-// a hit starts the same fast transient again). An interval between stops is cut
+// starts with the smaller of the steps that suited the starts of the last two
+// intervals, as a jump at a hit starts a fast transient like those did, and two
+// rates of hits, one a multiple of the other, alternate large and small jumps).
+// An interval between stops is cut
 // into equal steps, the last one landing on the stop time exactly. Stages stay
 // within the interval, so the modes held from its major step hold through them.
 // Allocation-free per step.
@@ -129,10 +131,16 @@ class Rosenbrock3 final : public Solver {
   }
 
   // One-step: nothing to forget, T stays. A jump starts a transient like the
-  // last one did: start with the step that suited the start of the last interval.
+  // last ones did: start with the smaller of the steps that suited the starts of
+  // the last two intervals. Not the last one alone: where hits of two rates
+  // alternate (a 500 Hz controller beside a 1 kHz PID changing the PWM), a small
+  // jump's step is too long for the large jump after it (then one rejected step
+  // and one Jacobian at every other hit: 581 of 999 such hits in 2 s on the
+  // non-hierarchical diagram).
   void reset(double) override {
     ++stats_->solver_restarts;
-    if (h_start_ > 0) h_ = h_start_;
+    const double start = h_start_[1] > 0 ? std::min(h_start_[0], h_start_[1]) : h_start_[0];
+    if (start > 0) h_ = start;
     after_reset_ = true;
   }
 
@@ -140,7 +148,8 @@ class Rosenbrock3 final : public Solver {
   // restored run depend on what ran before; start as at the first interval.
   void restart(double) override {
     ++stats_->solver_restarts;
-    h_ = h_start_ = h_factored_ = h_last_ = 0.0;
+    h_ = h_factored_ = h_last_ = 0.0;
+    h_start_ = {0.0, 0.0};
     jacobian_ok_ = fresh_ = rejected_ = after_reset_ = false;
     failures_in_row_ = 0;
   }
@@ -181,7 +190,7 @@ class Rosenbrock3 final : public Solver {
     *y_ = y1_;
     h_last_ = h;
     ++stats_->solver_steps;
-    if (after_reset_) h_start_ = capped(h * growth(err));
+    if (after_reset_) h_start_ = {capped(h * growth(err)), h_start_[0]};
     after_reset_ = false;
     h_ = next_step(h, shortened, err);
     fresh_ = rejected_ = false;
@@ -330,7 +339,7 @@ class Rosenbrock3 final : public Solver {
   N_Vector r_nv_ = nullptr;
   std::array<N_Vector, stages> u_nv_{};
   double h_ = 0.0, h_factored_ = 0.0;  // the controller's step; the step W is factored for
-  double h_start_ = 0.0;               // the step to start with after a reset
+  std::array<double, 2> h_start_{};    // the steps that suited the last two intervals' starts
   double h_last_ = 0.0;                // the last accepted step
   bool jacobian_ok_ = false, fresh_ = false, rejected_ = false, after_reset_ = false;
   int failures_in_row_ = 0;

@@ -220,3 +220,39 @@ wires: [pend.y -> sample.in, sample.out -> control.in, control.out -> pend.u]
   CHECK((sim.state_vector() - first).cwiseAbs().maxCoeff() == 0.0);
   sim.end();
 }
+
+namespace {
+// x' = 100 (u - x), u = 5 + a 50 Hz hold of +-1 + a 100 Hz hold of +-0.01: every
+// hit restarts the solver, every other one with a jump 100x the size (as where a
+// 500 Hz controller and a 1 kHz PID both change the motors' PWM). x stays near 5,
+// far from 0, so that the error weights do not change along the run.
+aidrive::RunStats two_rate_run() {
+  return run_yaml(R"(
+time: {duration: 1.0, solver: rosenbrock3, rtol: 1.0e-6, atol: 1.0e-8}
+blocks:
+  big:   {type: sine, bias: 5, amplitude: 1, frequency: 25, phase: 1.5707963267948966}
+  small: {type: sine, amplitude: 0.01, frequency: 50, phase: 1.5707963267948966}
+  slow:  {type: zoh, rate: 50}
+  fast:  {type: zoh, rate: 100}
+  u:     {type: sum, signs: "++"}
+  sys:   {type: state_space, A: [[-100]], B: [[100]], C: [[1]], initial: [5]}
+wires: [big.out -> slow.in, small.out -> fast.in, slow.out -> u.in1, fast.out -> u.in2, u.out -> sys.in]
+)")
+      .stats;
+}
+}  // namespace
+
+TEST_CASE("rosenbrock3 starts the intervals of hits of two rates without rejected steps",
+          "[engine][solver]") {
+  // The step that suited the last interval's start (a small jump's) is too long
+  // after a large jump: 49 rejected steps and 50 Jacobians in 100 hits when
+  // the solver started with it. The smaller of the last two intervals' start
+  // steps suits both: 1 rejection.
+  const aidrive::RunStats s = two_rate_run();
+  INFO("steps " << s.solver_steps << ", restarts " << s.solver_restarts << ", jacobians "
+                << s.jacobians << ", LUs " << s.linear_setups << ", rejections "
+                << s.error_test_fails);
+  CHECK(s.solver_restarts >= 99);
+  CHECK(s.error_test_fails <= 5);
+  CHECK(s.jacobians <= 5);
+}
