@@ -22,7 +22,7 @@
 // <= 1, the next h = h * 0.9 err^(-1/3) within [0.2, 5] (the estimate is O(h^3)).
 // A W-method keeps its order with W = I - gamma h_f T factored for another step
 // h_f: it is I - gamma h T' with T' = (h_f / h) T, so one LU serves the steps
-// within 20 % of h_f (and the same T) while h changes.
+// from h_f / 1.2 to 1.5 h_f (and the same T) while h changes.
 // The LU goes through the engine's Eigen block-triangular solver. T is the
 // diagram's Jacobian, formed at the first step and after a rejected step only:
 // kept across accepted steps and hits (one-step: a reset loses nothing; it
@@ -214,12 +214,16 @@ class Rosenbrock3 final : public Solver {
 
   // Does the factored W = I - gamma h_f T serve a step h? It is I - gamma h T'
   // with T' = (h_f / h) T, another approximate Jacobian, which a W-method allows
-  // at its full order: kept within 20 % of h_f while h changes (|R(-inf)| <= 0.34
-  // there instead of 0), refactored for h once h repeats (L-stable again).
+  // at its full order: kept for h from h_f / 1.2 to 1.5 h_f while h changes,
+  // refactored for h once h repeats (L-stable again). The bounds are where the
+  // stability function of y' = lambda y with T' = (h_f / h) lambda stays small
+  // in the stiff limit (computed from the table when chosen): |R(-inf)| <= 0.34
+  // for h down to h_f / 1.2 (0.62 at h_f / 1.5), <= 0.29 for h up to 1.5 h_f
+  // (0.79 at 1.6 h_f, 1.65 at 1.7 h_f: unstable), instead of 0 at h = h_f.
   bool factored_for(double h) const {
     if (h == h_factored_) return true;
-    return h_factored_ > 0 && h != h_last_ && h <= reuse_ratio * h_factored_ &&
-           h * reuse_ratio >= h_factored_;
+    return h_factored_ > 0 && h != h_last_ && h <= reuse_grow * h_factored_ &&
+           h * reuse_shrink >= h_factored_;
   }
 
   double capped(double h) const { return opt_->max_step > 0 ? std::min(h, opt_->max_step) : h; }
@@ -322,7 +326,8 @@ class Rosenbrock3 final : public Solver {
                                    why.empty() ? "no step succeeded" : why));
   }
 
-  static constexpr double safety = 0.9, min_factor = 0.2, max_factor = 5.0, reuse_ratio = 1.2;
+  static constexpr double safety = 0.9, min_factor = 0.2, max_factor = 5.0;
+  static constexpr double reuse_shrink = 1.2, reuse_grow = 1.5;  // factored_for()
   static constexpr long max_tries = 100000;  // steps and retries in one interval
   static constexpr int max_failures = 20;    // failed RHS / LU in a row
   static inline const Coefficients coef{};

@@ -256,3 +256,14 @@ TEST_CASE("rosenbrock3 starts the intervals of hits of two rates without rejecte
   CHECK(s.error_test_fails <= 5);
   CHECK(s.jacobians <= 5);
 }
+
+TEST_CASE("rosenbrock3 factors W once for steps growing up to 1.5 times its step",
+          "[engine][solver]") {
+  // After each hit the steps grow as the transient decays; one LU serves the
+  // steps from h_f / 1.2 to 1.5 h_f (factored_for: |R(-inf)| <= 0.34 there).
+  // Measured: 142 LU factorisations in 2069 steps; 214 in 2093 when it served
+  // only steps within 20 % of h_f.
+  const aidrive::RunStats s = two_rate_run();
+  INFO("steps " << s.solver_steps << ", LUs " << s.linear_setups);
+  CHECK(s.linear_setups * 12 < s.solver_steps);
+}
