@@ -29,9 +29,9 @@
 // starts with the smaller of the steps that suited the starts of the last two
 // intervals, as a jump at a hit starts a fast transient like those did, and two
 // rates of hits, one a multiple of the other, alternate large and small jumps).
-// An interval between stops is cut
-// into equal steps, the last one landing on the stop time exactly. Stages stay
-// within the interval, so the modes held from its major step hold through them.
+// An interval between stops is cut into equal steps, the last one landing on
+// the stop time exactly. Stages stay within the interval, so the modes held
+// from its major step hold through them.
 // Allocation-free per step.
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
