@@ -22,14 +22,16 @@
 // <= 1, the next h = h * 0.9 err^(-1/3) within [0.2, 5] (the estimate is O(h^3)).
 // A W-method keeps its order with W = I - gamma h_f T factored for another step
 // h_f: it is I - gamma h T' with T' = (h_f / h) T, so one LU serves the steps
-// within 20 % of h_f (and the same T) while h changes.
+// from h_f / 1.2 to 1.5 h_f (and the same T) while h changes.
 // The LU goes through the engine's Eigen block-triangular solver. T is the
 // diagram's Jacobian, formed at the first step and after a rejected step only:
 // kept across accepted steps and hits (one-step: a reset loses nothing; it
-// starts with the step that suited the start of the last interval, as a jump at
-// a hit starts the same fast transient again). An interval between stops is cut
-// into equal steps, the last one landing on the stop time exactly. Stages stay
-// within the interval, so the modes held from its major step hold through them.
+// starts with the smaller of the steps that suited the starts of the last two
+// intervals, as a jump at a hit starts a fast transient like those did, and two
+// rates of hits, one a multiple of the other, alternate large and small jumps).
+// An interval between stops is cut into equal steps, the last one landing on
+// the stop time exactly. Stages stay within the interval, so the modes held
+// from its major step hold through them.
 // Allocation-free per step.
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
@@ -129,10 +131,16 @@ class Rosenbrock3 final : public Solver {
   }
 
   // One-step: nothing to forget, T stays. A jump starts a transient like the
-  // last one did: start with the step that suited the start of the last interval.
+  // last ones did: start with the smaller of the steps that suited the starts of
+  // the last two intervals. Not the last one alone: where hits of two rates
+  // alternate (a 500 Hz controller beside a 1 kHz PID changing the PWM), a small
+  // jump's step is too long for the large jump after it (then one rejected step
+  // and one Jacobian at every other hit: 581 of 999 such hits in 2 s on the
+  // non-hierarchical diagram).
   void reset(double) override {
     ++stats_->solver_restarts;
-    if (h_start_ > 0) h_ = h_start_;
+    const double start = h_start_[1] > 0 ? std::min(h_start_[0], h_start_[1]) : h_start_[0];
+    if (start > 0) h_ = start;
     after_reset_ = true;
   }
 
@@ -140,7 +148,8 @@ class Rosenbrock3 final : public Solver {
   // restored run depend on what ran before; start as at the first interval.
   void restart(double) override {
     ++stats_->solver_restarts;
-    h_ = h_start_ = h_factored_ = h_last_ = 0.0;
+    h_ = h_factored_ = h_last_ = 0.0;
+    h_start_ = {0.0, 0.0};
     jacobian_ok_ = fresh_ = rejected_ = after_reset_ = false;
     failures_in_row_ = 0;
   }
@@ -181,7 +190,7 @@ class Rosenbrock3 final : public Solver {
     *y_ = y1_;
     h_last_ = h;
     ++stats_->solver_steps;
-    if (after_reset_) h_start_ = capped(h * growth(err));
+    if (after_reset_) h_start_ = {capped(h * growth(err)), h_start_[0]};
     after_reset_ = false;
     h_ = next_step(h, shortened, err);
     fresh_ = rejected_ = false;
@@ -205,12 +214,16 @@ class Rosenbrock3 final : public Solver {
 
   // Does the factored W = I - gamma h_f T serve a step h? It is I - gamma h T'
   // with T' = (h_f / h) T, another approximate Jacobian, which a W-method allows
-  // at its full order: kept within 20 % of h_f while h changes (|R(-inf)| <= 0.34
-  // there instead of 0), refactored for h once h repeats (L-stable again).
+  // at its full order: kept for h from h_f / 1.2 to 1.5 h_f while h changes,
+  // refactored for h once h repeats (L-stable again). The bounds are where the
+  // stability function of y' = lambda y with T' = (h_f / h) lambda stays small
+  // in the stiff limit (computed from the table when chosen): |R(-inf)| <= 0.34
+  // for h down to h_f / 1.2 (0.62 at h_f / 1.5), <= 0.29 for h up to 1.5 h_f
+  // (0.79 at 1.6 h_f, 1.65 at 1.7 h_f: unstable), instead of 0 at h = h_f.
   bool factored_for(double h) const {
     if (h == h_factored_) return true;
-    return h_factored_ > 0 && h != h_last_ && h <= reuse_ratio * h_factored_ &&
-           h * reuse_ratio >= h_factored_;
+    return h_factored_ > 0 && h != h_last_ && h <= reuse_grow * h_factored_ &&
+           h * reuse_shrink >= h_factored_;
   }
 
   double capped(double h) const { return opt_->max_step > 0 ? std::min(h, opt_->max_step) : h; }
@@ -313,7 +326,8 @@ class Rosenbrock3 final : public Solver {
                                    why.empty() ? "no step succeeded" : why));
   }
 
-  static constexpr double safety = 0.9, min_factor = 0.2, max_factor = 5.0, reuse_ratio = 1.2;
+  static constexpr double safety = 0.9, min_factor = 0.2, max_factor = 5.0;
+  static constexpr double reuse_shrink = 1.2, reuse_grow = 1.5;  // factored_for()
   static constexpr long max_tries = 100000;  // steps and retries in one interval
   static constexpr int max_failures = 20;    // failed RHS / LU in a row
   static inline const Coefficients coef{};
@@ -330,7 +344,7 @@ class Rosenbrock3 final : public Solver {
   N_Vector r_nv_ = nullptr;
   std::array<N_Vector, stages> u_nv_{};
   double h_ = 0.0, h_factored_ = 0.0;  // the controller's step; the step W is factored for
-  double h_start_ = 0.0;               // the step to start with after a reset
+  std::array<double, 2> h_start_{};    // the steps that suited the last two intervals' starts
   double h_last_ = 0.0;                // the last accepted step
   bool jacobian_ok_ = false, fresh_ = false, rejected_ = false, after_reset_ = false;
   int failures_in_row_ = 0;
