@@ -5,8 +5,68 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
+#include <utility>
 
 namespace aidrive {
+
+namespace {
+
+// y[0, len) -= a x[0, len), four at a time (two SSE2 packets; the compiler's
+// -O2 does not vectorise a loop of unknown length).
+void subtract_scaled(double a, const double* x, double* y, Eigen::Index len) {
+  Eigen::Index i = 0;
+  for (; i + 4 <= len; i += 4)
+    Eigen::Map<Eigen::Vector4d>(y + i) -= a * Eigen::Map<const Eigen::Vector4d>(x + i);
+  for (; i < len; ++i) y[i] -= a * x[i];
+}
+
+// The row from k on with the largest |a(i, k)| (the first of equals).
+Eigen::Index pivot_row(const double* column, Eigen::Index k, Eigen::Index n) {
+  Eigen::Index p = k;
+  for (Eigen::Index i = k + 1; i < n; ++i)
+    if (std::abs(column[i]) > std::abs(column[p])) p = i;
+  return p;
+}
+
+}  // namespace
+
+DenseLU::DenseLU(Eigen::Index n) : lu_(Eigen::MatrixXd::Zero(n, n)), swaps_(n, 0) {}
+
+// The right-looking elimination: at step k, pivot, scale column k below the
+// diagonal into L, and subtract its outer product with row k from the columns
+// to the right (one axpy per column). The multipliers use the pivot's
+// reciprocal, as LAPACK's dgetf2 does.
+void DenseLU::factor(const Eigen::Ref<const Eigen::MatrixXd>& a) {
+  lu_ = a;  // same size: no allocation
+  const Eigen::Index n = lu_.rows();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    double* ck = lu_.col(k).data();
+    const Eigen::Index p = pivot_row(ck, k, n);
+    swaps_[k] = p;
+    if (ck[p] == 0.0) continue;  // nothing to eliminate; U(k, k) = 0 is the caller's to see
+    if (p != k) lu_.row(k).swap(lu_.row(p));
+    const Eigen::Index below = n - k - 1;
+    const double inverse = 1.0 / ck[k];
+    for (Eigen::Index i = k + 1; i < n; ++i) ck[i] *= inverse;
+    for (Eigen::Index j = k + 1; j < n; ++j) {
+      double* cj = lu_.col(j).data();
+      subtract_scaled(cj[k], ck + k + 1, cj + k + 1, below);
+    }
+  }
+}
+
+// P b, then L y = P b down the columns of L, then U x = y up the columns of U.
+void DenseLU::solve_in_place(double* x) const {
+  const Eigen::Index n = lu_.rows();
+  for (Eigen::Index k = 0; k < n; ++k) std::swap(x[k], x[swaps_[k]]);
+  for (Eigen::Index j = 0; j + 1 < n; ++j)
+    subtract_scaled(x[j], lu_.col(j).data() + j + 1, x + j + 1, n - j - 1);
+  for (Eigen::Index j = n - 1; j >= 0; --j) {
+    x[j] /= lu_(j, j);
+    subtract_scaled(x[j], lu_.col(j).data(), x, j);
+  }
+}
 
 namespace {
 
@@ -22,15 +82,14 @@ struct Content {
       offset += size;
     }
     Mp = Eigen::MatrixXd::Zero(n, n);
-    bp = Eigen::VectorXd::Zero(n);
     xp = Eigen::VectorXd::Zero(n);
   }
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // the whole matrix
+  DenseLU lu;  // the whole matrix
   // The block structure: P A P^T in Mp, one LU per diagonal block.
   std::vector<Eigen::Index> perm, offsets, sizes;
-  std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> blocks;
+  std::vector<DenseLU> blocks;
   Eigen::MatrixXd Mp;
-  Eigen::VectorXd bp, xp;
+  Eigen::VectorXd xp;
   bool blocked = false;
   long n_blocked = 0, n_whole = 0;
   sunindextype last_flag = 0;
@@ -83,7 +142,7 @@ int setup(SUNLinearSolver S, SUNMatrix A) {
     ++c.n_blocked;
     for (std::size_t g = 0; g < c.blocks.size(); ++g) {
       const Eigen::Index o = c.offsets[g], m = c.sizes[g];
-      c.blocks[g].compute(c.Mp.block(o, o, m, m));
+      c.blocks[g].factor(c.Mp.block(o, o, m, m));
       if (sunindextype k = zero_pivot(c.blocks[g])) {
         c.last_flag = o + k;
         return SUNLS_LUFACT_FAIL;
@@ -92,28 +151,36 @@ int setup(SUNLinearSolver S, SUNMatrix A) {
     return SUNLS_SUCCESS;
   }
   ++c.n_whole;
-  c.lu.compute(a);
+  c.lu.factor(a);
   c.last_flag = zero_pivot(c.lu);
   return c.last_flag ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+}
+
+// P A P^T x' = P b by block forward substitution: solve a diagonal block,
+// then take its columns below it off the later groups' right-hand sides.
+void solve_blocked(Content& c, double* xp) {
+  const Eigen::Index n = c.Mp.rows();
+  for (std::size_t g = 0; g < c.blocks.size(); ++g) {
+    const Eigen::Index o = c.offsets[g], end = o + c.sizes[g];
+    c.blocks[g].solve_in_place(xp + o);
+    for (Eigen::Index j = o; j < end; ++j)
+      subtract_scaled(xp[j], c.Mp.col(j).data() + end, xp + end, n - end);
+  }
 }
 
 int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   Content& c = content(S);
   const auto n = N_VGetLength(b);
-  Eigen::Map<Eigen::VectorXd> xm(N_VGetArrayPointer(x), n);
-  const Eigen::Map<const Eigen::VectorXd> bm(N_VGetArrayPointer(b), n);
+  double* xm = N_VGetArrayPointer(x);
+  const double* bm = N_VGetArrayPointer(b);
   c.last_flag = 0;
   if (!c.blocked) {
-    xm = c.lu.solve(bm);  // x may be b: Eigen permutes and substitutes in place
+    if (xm != bm) std::copy_n(bm, n, xm);
+    c.lu.solve_in_place(xm);
     return SUNLS_SUCCESS;
   }
-  for (Eigen::Index i = 0; i < n; ++i) c.bp[i] = bm[c.perm[i]];
-  for (std::size_t g = 0; g < c.blocks.size(); ++g) {  // block forward substitution
-    const Eigen::Index o = c.offsets[g], m = c.sizes[g];
-    auto r = c.bp.segment(o, m);
-    if (o > 0) r.noalias() -= c.Mp.block(o, 0, m, o) * c.xp.head(o);
-    c.xp.segment(o, m) = c.blocks[g].solve(r);
-  }
+  for (Eigen::Index i = 0; i < n; ++i) c.xp[i] = bm[c.perm[i]];
+  solve_blocked(c, c.xp.data());
   for (Eigen::Index i = 0; i < n; ++i) xm[c.perm[i]] = c.xp[i];
   return SUNLS_SUCCESS;
 }

@@ -21,6 +21,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "engine/eigen_linear_solver.hpp"
+
 namespace aidrive {
 
 class Rosenbrock2 {
@@ -52,17 +54,19 @@ class Rosenbrock2 {
     if (h != h_factored_) {
       W_ = -gamma * h * J_;
       W_.diagonal().array() += 1.0;  // W = I - gamma h J
-      lu_.compute(W_);
+      lu_.factor(W_);
       h_factored_ = h;
       ++factorisations;
     }
     if (!f(t, y, f_)) return false;
     f_ += gamma * h * f_t_;
-    k1_.noalias() = lu_.solve(f_);  // W k1 = f(t, y) + gamma h f_t
+    k1_ = f_;
+    lu_.solve_in_place(k1_.data());  // W k1 = f(t, y) + gamma h f_t
     y1_ = y + h * k1_;
     if (!f(t + h, y1_, f_)) return false;
     f_ -= 2.0 * k1_ + gamma * h * f_t_;
-    k2_.noalias() = lu_.solve(f_);  // W k2 = f(t + h, y + h k1) - 2 k1 - gamma h f_t
+    k2_ = f_;
+    lu_.solve_in_place(k2_.data());  // W k2 = f(t + h, y + h k1) - 2 k1 - gamma h f_t
     y += 1.5 * h * k1_ + 0.5 * h * k2_;
     return true;
   }
@@ -71,7 +75,7 @@ class Rosenbrock2 {
 
  private:
   Eigen::MatrixXd J_, W_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  DenseLU lu_;
   Eigen::VectorXd f_t_, f_, k1_, k2_, y1_;
   double h_factored_ = 0.0;
 };
