@@ -13,12 +13,18 @@ namespace aidrive {
 namespace {
 
 // y[0, len) -= a x[0, len), four at a time (two SSE2 packets; the compiler's
-// -O2 does not vectorise a loop of unknown length).
-void subtract_scaled(double a, const double* x, double* y, Eigen::Index len) {
+// -O2 does not vectorise a loop of unknown length), then two, then one.
+// Inlined: it is called once per column, at lengths 0-53.
+[[gnu::always_inline]] inline void subtract_scaled(double a, const double* x, double* y,
+                                                   Eigen::Index len) {
   Eigen::Index i = 0;
   for (; i + 4 <= len; i += 4)
     Eigen::Map<Eigen::Vector4d>(y + i) -= a * Eigen::Map<const Eigen::Vector4d>(x + i);
-  for (; i < len; ++i) y[i] -= a * x[i];
+  if (i + 2 <= len) {
+    Eigen::Map<Eigen::Vector2d>(y + i) -= a * Eigen::Map<const Eigen::Vector2d>(x + i);
+    i += 2;
+  }
+  if (i < len) y[i] -= a * x[i];
 }
 
 // The row from k on with the largest |a(i, k)| (the first of equals).
@@ -156,15 +162,14 @@ int setup(SUNLinearSolver S, SUNMatrix A) {
   return c.last_flag ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
 }
 
-// P A P^T x' = P b by block forward substitution: solve a diagonal block,
-// then take its columns below it off the later groups' right-hand sides.
-void solve_blocked(Content& c, double* xp) {
-  const Eigen::Index n = c.Mp.rows();
+// P A P^T x' = P b by block forward substitution: take the earlier groups'
+// part off a group's right-hand side (one matrix-vector product: Eigen's is
+// faster than column loops here), then solve its diagonal block.
+void solve_blocked(Content& c, Eigen::VectorXd& xp) {
   for (std::size_t g = 0; g < c.blocks.size(); ++g) {
-    const Eigen::Index o = c.offsets[g], end = o + c.sizes[g];
-    c.blocks[g].solve_in_place(xp + o);
-    for (Eigen::Index j = o; j < end; ++j)
-      subtract_scaled(xp[j], c.Mp.col(j).data() + end, xp + end, n - end);
+    const Eigen::Index o = c.offsets[g], m = c.sizes[g];
+    if (o > 0) xp.segment(o, m).noalias() -= c.Mp.block(o, 0, m, o) * xp.head(o);
+    c.blocks[g].solve_in_place(xp.data() + o);
   }
 }
 
@@ -180,7 +185,7 @@ int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
     return SUNLS_SUCCESS;
   }
   for (Eigen::Index i = 0; i < n; ++i) c.xp[i] = bm[c.perm[i]];
-  solve_blocked(c, c.xp.data());
+  solve_blocked(c, c.xp);
   for (Eigen::Index i = 0; i < n; ++i) xm[c.perm[i]] = c.xp[i];
   return SUNLS_SUCCESS;
 }

@@ -27,9 +27,9 @@ namespace aidrive {
 /// of a diagram (the linear solver below and rosenbrock2). The textbook
 /// unblocked loops, column by column with 4-wide axpys: at 7-54 unknowns
 /// Eigen's blocked PartialPivLU (panels, triangular solves and products per
-/// call) costs more than the arithmetic, 1.3x the instructions of these loops
-/// at 24-30 unknowns for the factorisation and the solve alike.
-/// Sized once; factor and solve allocate nothing.
+/// call) costs more than the arithmetic; measured with callgrind in a
+/// rosenbrock3 run at 24 states, 3.6k instead of 4.0k instructions a solve and
+/// 33k instead of 39k a factorisation. Sized once; factor and solve allocate nothing.
 class DenseLU {
  public:
   explicit DenseLU(Eigen::Index n = 0);
