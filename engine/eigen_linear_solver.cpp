@@ -66,11 +66,13 @@ void DenseLU::factor(const Eigen::Ref<const Eigen::MatrixXd>& a) {
 void DenseLU::solve_in_place(double* x) const {
   const Eigen::Index n = lu_.rows();
   for (Eigen::Index k = 0; k < n; ++k) std::swap(x[k], x[swaps_[k]]);
+  // A zero x_j has nothing to subtract (as in Eigen's substitution): states
+  // at rest, e.g. the tyre contact's on the box, leave most columns out.
   for (Eigen::Index j = 0; j + 1 < n; ++j)
-    subtract_scaled(x[j], lu_.col(j).data() + j + 1, x + j + 1, n - j - 1);
+    if (x[j] != 0.0) subtract_scaled(x[j], lu_.col(j).data() + j + 1, x + j + 1, n - j - 1);
   for (Eigen::Index j = n - 1; j >= 0; --j) {
     x[j] /= lu_(j, j);
-    subtract_scaled(x[j], lu_.col(j).data(), x, j);
+    if (x[j] != 0.0) subtract_scaled(x[j], lu_.col(j).data(), x, j);
   }
 }
 

@@ -162,6 +162,12 @@ TEST_CASE("the dense LU solves well-conditioned systems of 1 to 60 unknowns as E
     CHECK((A * x - b).norm() / (A.norm() * x.norm()) < 1e-15);
     // The same factor: L U = P A, so its diagonal and pivots are Eigen's up to rounding.
     CHECK((lu.matrixLU() - A.partialPivLu().matrixLU()).norm() / A.norm() < 1e-12);
+    // Zeros in b (states at rest): the substitution skips their columns, not their rows.
+    Eigen::VectorXd sparse = b;
+    for (Eigen::Index i = 1; i < n; i += 2) sparse[i] = 0.0;
+    Eigen::VectorXd xs = sparse;
+    lu.solve_in_place(xs.data());
+    CHECK(relative_difference(xs, A.partialPivLu().solve(sparse)) < 1e-12);
   }
 }
 
