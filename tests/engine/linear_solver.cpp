@@ -171,6 +171,21 @@ TEST_CASE("the dense LU solves well-conditioned systems of 1 to 60 unknowns as E
   }
 }
 
+namespace {
+// A x = b through S (set up with A) into x, then in place (x is b), each against
+// Eigen's LU; b untouched by the first.
+void check_solves(System& s, SUNLinearSolver S, const Eigen::MatrixXd& A) {
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(s.n);
+  const Eigen::VectorXd reference = A.partialPivLu().solve(b);
+  s.bv() = b;
+  REQUIRE(SUNLinSolSolve(S, s.A, s.x, s.b, 0.0) == SUNLS_SUCCESS);
+  CHECK(relative_difference(s.xv(), reference) < 1e-12);
+  CHECK(s.bv() == b);
+  REQUIRE(SUNLinSolSolve(S, s.A, s.b, s.b, 0.0) == SUNLS_SUCCESS);
+  CHECK(relative_difference(s.bv(), reference) < 1e-12);
+}
+}  // namespace
+
 TEST_CASE("the linear solver solves dense systems of 1 to 60 states, in place or not",
           "[engine][solver]") {
   std::mt19937 rng(14);
@@ -179,16 +194,9 @@ TEST_CASE("the linear solver solves dense systems of 1 to 60 states, in place or
     System s(n);
     SUNLinearSolver S = aidrive::eigen_dense_linear_solver(s.sun, n);
     const Eigen::MatrixXd A = needs_pivoting(n, rng);
-    const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
-    const Eigen::VectorXd reference = A.partialPivLu().solve(b);
     s.a() = A;
     REQUIRE(SUNLinSolSetup(S, s.A) == SUNLS_SUCCESS);
-    s.bv() = b;
-    REQUIRE(SUNLinSolSolve(S, s.A, s.x, s.b, 0.0) == SUNLS_SUCCESS);
-    CHECK(relative_difference(s.xv(), reference) < 1e-12);
-    CHECK(s.bv() == b);  // b untouched
-    REQUIRE(SUNLinSolSolve(S, s.A, s.b, s.b, 0.0) == SUNLS_SUCCESS);  // x is b
-    CHECK(relative_difference(s.bv(), reference) < 1e-12);
+    check_solves(s, S, A);
     SUNLinSolFree(S);
   }
 }
@@ -202,16 +210,10 @@ TEST_CASE("the linear solver solves block-triangular systems of 3 to 60 states b
     const Structured st = block_lower_triangular(n, rng);
     INFO("groups " << st.structure.sizes.size());
     SUNLinearSolver S = aidrive::eigen_dense_linear_solver(s.sun, n, st.structure);
-    const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
-    const Eigen::VectorXd reference = st.A.partialPivLu().solve(b);
     s.a() = st.A;
     REQUIRE(SUNLinSolSetup(S, s.A) == SUNLS_SUCCESS);
     CHECK(aidrive::blocked_factorisations(S) == 1);
-    s.bv() = b;
-    REQUIRE(SUNLinSolSolve(S, s.A, s.x, s.b, 0.0) == SUNLS_SUCCESS);
-    CHECK(relative_difference(s.xv(), reference) < 1e-12);
-    REQUIRE(SUNLinSolSolve(S, s.A, s.b, s.b, 0.0) == SUNLS_SUCCESS);  // x is b
-    CHECK(relative_difference(s.bv(), reference) < 1e-12);
+    check_solves(s, S, st.A);
     SUNLinSolFree(S);
   }
 }
