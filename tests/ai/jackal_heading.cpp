@@ -10,7 +10,7 @@ using namespace aidrive::test;
 
 TEST_CASE("the heading example turns the Jackal to the commanded heading and drives along it "
           "at the commanded speed",
-          "[ai][nonlinear][examples]") {
+          "[ai][nonlinear][examples][no-asan]") {
   const RunResult r =
       run_yaml(source_text("examples/jackal_heading.yaml"), {{"time.duration", "6"}});
   REQUIRE(r.stats.completed);

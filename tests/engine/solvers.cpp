@@ -295,7 +295,7 @@ TEST_CASE("a run with the assembled Jacobian agrees with one that differences th
     more.insert(more.begin(), beliefs.begin(), beliefs.end());
     return run_hierarchical(more);
   };
-  const auto reference = with({"time.rtol=1e-10"});
+  const auto reference = with({"time.solver=cvode-bdf", "time.rtol=1e-10"});
   for (const char* solver : {"cvode-bdf", "arkode"}) {
     INFO(solver);
     const std::string s = std::string("time.solver=") + solver;

@@ -20,7 +20,7 @@ std::string constant(double a, double b) {
 TEST_CASE(
     "jackal_sim: unequal wheel speeds on the ground give a virtual width near the thesis' "
     "0.5621 m",
-    "[plant]") {
+    "[plant][no-asan]") {
   // Thesis ch. 3.1: two different wheel speeds, omega from the IMU, b = r (w_R - w_L) / omega.
   const std::vector<std::pair<double, double>> speeds = {{-1.15, 1.15}, {-3, 3}, {0.894, 3.188},
                                                          {2, 4},        {1, 3},  {4, 6}};
